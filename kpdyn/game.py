@@ -1,0 +1,65 @@
+"""The kinematic keep-away game: a layout, pursuers, speeds and capture radius."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from .errors import InvalidInputError
+from .layout import Layout
+
+__all__ = ["Game"]
+
+
+def _positive(name: str, value) -> float:
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise InvalidInputError(f"{name} must be a number, got {value!r}") from None
+    if not math.isfinite(v) or v <= 0:
+        raise InvalidInputError(f"{name} must be finite and > 0, got {value!r}")
+    return v
+
+
+@dataclass(frozen=True)
+class Game:
+    """A keep-away game (MODEL.md section 1).
+
+    `pursuer_speed` and `evader_speed` in distance units per time unit; `capture_radius` in
+    distance units. The speed ratio is `k = pursuer_speed / evader_speed`.
+    """
+
+    layout: Layout
+    pursuers: int
+    pursuer_speed: float
+    evader_speed: float = 1.0
+    capture_radius: float = 0.0
+
+    def __post_init__(self):
+        if not isinstance(self.layout, Layout):
+            raise InvalidInputError(f"layout must be a kpdyn.Layout, got {type(self.layout).__name__}")
+        if isinstance(self.pursuers, bool) or not isinstance(self.pursuers, int) or self.pursuers < 1:
+            raise InvalidInputError(f"pursuers must be an integer >= 1, got {self.pursuers!r}")
+        object.__setattr__(self, "pursuer_speed", _positive("pursuer_speed", self.pursuer_speed))
+        object.__setattr__(self, "evader_speed", _positive("evader_speed", self.evader_speed))
+        try:
+            r = float(self.capture_radius)
+        except (TypeError, ValueError):
+            raise InvalidInputError(f"capture_radius must be a number, got {self.capture_radius!r}") from None
+        if not math.isfinite(r) or r < 0:
+            raise InvalidInputError(f"capture_radius must be finite and >= 0, got {self.capture_radius!r}")
+        object.__setattr__(self, "capture_radius", r)
+
+    @property
+    def speed_ratio(self) -> float:
+        """k = pursuer_speed / evader_speed (dimensionless)."""
+        return self.pursuer_speed / self.evader_speed
+
+    def pass_time(self, source: int, target: int) -> float:
+        """Flight time of the pass source -> target (time units)."""
+        p = self.layout.anchors
+        return float(math.hypot(*(p[target] - p[source]))) / self.evader_speed
+
+    def with_speed(self, pursuer_speed: float) -> "Game":
+        """The same game with another pursuer speed."""
+        return Game(self.layout, self.pursuers, pursuer_speed, self.evader_speed, self.capture_radius)

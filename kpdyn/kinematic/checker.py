@@ -1,0 +1,122 @@
+"""Independent re-verification of a ranked pursuer strategy (MODEL.md section 2).
+
+This module shares no code with the synthesis: interception is decided in the *time* domain, by
+the quadratic `|x - b(tau)|^2 - (r' + v_p tau)^2 <= 0` on `[0, T]` (the synthesis uses a
+closed-form arc-length maximiser), and every edge is checked with the pursuer labels stored in
+the strategy, nothing else.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..game import Game
+
+__all__ = ["CheckReport", "intercepts", "check_strategy"]
+
+
+@dataclass(frozen=True)
+class CheckReport:
+    """`ok` iff `violations` is empty; counts of what was checked."""
+
+    ok: bool
+    violations: tuple[str, ...]
+    nodes_checked: int
+    edges_checked: int
+
+
+def intercepts(game: Game, source: int, target: int, point, slack: float) -> bool:
+    """Can a pursuer at `point` reach the ball on pass source->target with `slack` to spare?
+
+    True iff some `tau in [0, T]` has `|point - b(tau)| <= r - slack + v_p tau` (distance units).
+    """
+    p = game.layout.anchors
+    ve, vp = game.evader_speed, game.pursuer_speed
+    dx, dy = p[target][0] - p[source][0], p[target][1] - p[source][1]
+    length = math.hypot(dx, dy)
+    ux, uy = dx / length, dy / length
+    T = length / ve
+    wx, wy = point[0] - p[source][0], point[1] - p[source][1]
+    r = game.capture_radius - slack
+    tau0 = max(0.0, -r / vp)  # the reachable radius must be non-negative
+    if tau0 > T:
+        return False
+    # q(tau) = (ve^2 - vp^2) tau^2 - 2 tau (ve w.u + r vp) + |w|^2 - r^2
+    a = ve * ve - vp * vp
+    b = -2.0 * (ve * (wx * ux + wy * uy) + r * vp)
+    c = wx * wx + wy * wy - r * r
+    candidates = [tau0, T]
+    if a > 0:
+        candidates.append(min(max(-b / (2 * a), tau0), T))
+    return min(a * t * t + b * t + c for t in candidates) <= 0.0
+
+
+def check_strategy(game: Game, strategy, *, tol: float = 1e-12) -> CheckReport:
+    """Re-verify every node and edge of `strategy` for `game`.
+
+    `tol` (relative to the layout diameter) is the slack a blocking pursuer must have.
+    """
+    n, m = game.layout.n, game.pursuers
+    p = game.layout.anchors
+    slack = tol * max(math.dist(p[i], p[j]) for i in range(n) for j in range(n))
+    bad: list[str] = []
+    edges = 0
+    nodes = strategy.nodes
+    for idx, node in enumerate(nodes):
+        x = np.asarray(node.positions, float)
+        where = f"node {idx} (anchor {node.anchor}, rank {node.rank})"
+        if x.shape != (m, 2) or not np.all(np.isfinite(x)):
+            bad.append(f"{where}: positions must be finite ({m}, 2), got shape {x.shape}")
+            continue
+        s = node.anchor
+        out = [t for t in range(n) if t != s]
+        if node.reposition is None:
+            if node.rank != 0:
+                bad.append(f"{where}: no reposition but rank {node.rank} != 0")
+            captured = any(math.dist(x[j], p[s]) <= game.capture_radius for j in range(m))
+            if not captured:
+                for t in out:
+                    if not any(intercepts(game, s, t, x[j], slack) for j in range(m)):
+                        bad.append(f"{where}: closes in but lane {s}->{t} is not blocked")
+            continue
+        edges += 1
+        y_id = node.reposition
+        if not 0 <= y_id < len(nodes):
+            bad.append(f"{where}: reposition to missing node {y_id}")
+            continue
+        target = nodes[y_id]
+        y = np.asarray(target.positions, float)
+        if target.anchor != s:
+            bad.append(f"{where}: reposition to node {y_id} at another anchor {target.anchor}")
+        if not target.rank < node.rank:
+            bad.append(f"{where}: reposition to node {y_id} of rank {target.rank}, not lower")
+        for t in out:
+            held = any(intercepts(game, s, t, x[j], slack) and intercepts(game, s, t, y[j], slack)
+                       for j in range(m))
+            if held:
+                continue
+            z_id = node.responses.get(t)
+            if z_id is None or not 0 <= z_id < len(nodes):
+                bad.append(f"{where}: lane {s}->{t} neither held nor answered")
+                continue
+            edges += 1
+            z = nodes[z_id]
+            reach = game.pursuer_speed * game.pass_time(s, t)
+            if z.anchor != t:
+                bad.append(f"{where}: response to {t} is node {z_id} at anchor {z.anchor}")
+            if not z.rank < node.rank:
+                bad.append(f"{where}: response to {t} is node {z_id} of rank {z.rank}, not lower")
+            zp = np.asarray(z.positions, float)
+            longest = max(max(math.dist(x[j], zp[j]), math.dist(y[j], zp[j])) for j in range(m))
+            if longest > reach:
+                bad.append(f"{where}: response to {t} needs a move of {longest:.9g} > {reach:.9g}")
+    if strategy.hub is not None:
+        hub = np.asarray(strategy.hub, float)
+        have = {node.anchor for node in nodes if np.array_equal(np.asarray(node.positions, float), hub)}
+        missing = sorted(set(range(n)) - have)
+        if missing:
+            bad.append(f"hub is not a node at anchors {missing}")
+    return CheckReport(not bad, tuple(bad), len(nodes), edges)

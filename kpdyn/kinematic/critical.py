@@ -1,0 +1,85 @@
+"""Critical speed of a layout as a certified bracket `[low, high]` (MODEL.md section 2)."""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+
+from ..errors import InvalidInputError
+from ..game import Game
+from ..layout import Layout
+from .evader import EvaderCertificate, evader_speed_bound
+from .solve import Solution, solve
+
+__all__ = ["SpeedBracket", "critical_speed"]
+
+
+@dataclass(frozen=True, eq=False)
+class SpeedBracket:
+    """`low <= k* <= high` (speed ratios). Below `low` the evader wins (`low_certificate`); at
+    `high` the pursuers win from every start (`high_solution`, whose strategy has a hub).
+    `high` is `inf` when no probe up to the search limit was certified. `probes` lists
+    `(k, outcome, seconds)` of every solve made.
+    """
+
+    low: float
+    high: float
+    low_certificate: EvaderCertificate
+    high_solution: Solution | None
+    probes: tuple = ()
+    message: str = ""
+    timings: dict = field(default_factory=dict)
+
+    @property
+    def width(self) -> float:
+        return self.high - self.low
+
+
+def critical_speed(layout: Layout, pursuers: int, *, tol: float = 1e-3, evader_speed: float = 1.0,
+                   capture_radius: float = 0.0, method: str = "general", k_max: float = 2.0,
+                   progress=None, **solve_options) -> SpeedBracket:
+    """Bracket the critical speed ratio of `layout` with `pursuers` pursuers.
+
+    `low` is the evader certificate's bound. `high` is found by probing upwards from `low`
+    (steps doubling from `tol`) until a hub strategy is certified, then bisecting down to within
+    `tol` of the last uncertified probe. `progress(k, solution)` is called after each probe.
+    """
+    if not (isinstance(tol, (int, float)) and math.isfinite(tol) and tol > 0):
+        raise InvalidInputError(f"tol must be finite and > 0, got {tol!r}")
+    start = time.perf_counter()
+    base = Game(layout, pursuers, 1.0 * evader_speed, evader_speed, capture_radius)
+    cert = evader_speed_bound(layout, pursuers, capture_radius)
+    low = cert.speed_bound
+    probes = []
+
+    def probe(k: float) -> Solution:
+        t = time.perf_counter()
+        sol = solve(base.with_speed(k * evader_speed), method=method, **solve_options)
+        probes.append((k, sol.outcome, time.perf_counter() - t))
+        if progress is not None:
+            progress(k, sol)
+        return sol
+
+    failed, best, step = low, None, tol
+    k = low + step
+    while k <= k_max:
+        sol = probe(k)
+        if sol.outcome == "pursuers":
+            best = (k, sol)
+            break
+        failed, step = k, 2 * step
+        k = low + step
+    if best is None:
+        return SpeedBracket(low, math.inf, cert, None, tuple(probes),
+                            f"no pursuer win certified up to k = {k_max:g}", {"total": time.perf_counter() - start})
+    while best[0] - failed > tol:
+        k = 0.5 * (failed + best[0])
+        sol = probe(k)
+        if sol.outcome == "pursuers":
+            best = (k, sol)
+        else:
+            failed = k
+    msg = (f"evader wins below {low:.6g} ({cert.reason}); pursuers win from every start at "
+           f"{best[0]:.6g}; not certified at {failed:.6g}")
+    return SpeedBracket(low, best[0], cert, best[1], tuple(probes), msg, {"total": time.perf_counter() - start})

@@ -1,0 +1,215 @@
+"""Formations (paper, section 6, Algorithm 1, generalised): configurations blocking a set of lanes.
+
+A formation against lanes `L` is `m` points, each blocking a *group* of lanes whose regions share
+a point. Finding one is a set cover. The search here is exact for the groups it considers:
+
+1. every feasible group of lanes is enumerated by depth-first search (feasibility is
+   downward closed, so an infeasible group is never extended), its best common point found by the
+   cone program of `conic.best_common_point`; pairs whose regions are too far apart to meet are
+   pruned first by a segment-distance bound;
+2. the cover with at most `m` groups that maximises the smallest group margin is found by
+   bisection over the distinct group margins and an exhaustive cover search at each threshold.
+
+No grid sampling is involved, so slivers near the critical speed are found.
+"""
+
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..game import Game
+from ..layout import Lane
+from .conic import best_common_point
+from .regions import LaneSet, lane_set
+
+__all__ = ["Formation", "GroupCache", "formation_for_lanes", "single_anchor_lanes", "cut_lanes",
+           "leaving_lanes"]
+
+
+@dataclass(frozen=True, eq=False)
+class Formation:
+    """A configuration `positions (m, 2)` blocking `lanes`; pursuer `j` blocks `groups[j]`.
+
+    `margin` is the smallest margin (distance units) of any lane at its blocking pursuer; the
+    formation is valid when `margin > 0`. `kind` is `"anchor"`, `"cut"`, `"leaving"` or `"lanes"`.
+    """
+
+    lanes: tuple[Lane, ...]
+    positions: np.ndarray
+    groups: tuple[tuple[Lane, ...], ...]
+    margin: float
+    kind: str = "lanes"
+    label: str = ""
+
+
+def _segment_distance(a0, a1, b0, b1) -> float:
+    def point_seg(p, s0, s1):
+        d = s1 - s0
+        t = np.clip(np.dot(p - s0, d) / max(np.dot(d, d), 1e-300), 0.0, 1.0)
+        return float(np.hypot(*(p - s0 - t * d)))
+
+    def cross(o, a, b):
+        return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+
+    if (cross(a0, a1, b0) * cross(a0, a1, b1) < 0) and (cross(b0, b1, a0) * cross(b0, b1, a1) < 0):
+        return 0.0
+    return min(point_seg(a0, b0, b1), point_seg(a1, b0, b1), point_seg(b0, a0, a1), point_seg(b1, a0, a1))
+
+
+class GroupCache:
+    """Best common points of lane groups of one game, memoised by the set of global lane indices."""
+
+    def __init__(self, game: Game, *, tol: float = 1e-9):
+        self.game = game
+        self.lanes = lane_set(game)
+        self.index = {(lane.source, lane.target): i for i, lane in enumerate(game.layout.lanes)}
+        self.tol = tol * game.layout.scale
+        self._best: dict[frozenset, tuple[np.ndarray, float]] = {}
+        self._near = self._compatibility(self.lanes)
+
+    @staticmethod
+    def _compatibility(ls: LaneSet) -> np.ndarray:
+        ends = ls.starts + ls.lengths[:, None] * ls.directions
+        reach = ls.capture_radius + ls.speed_ratio * ls.lengths
+        n = len(ls)
+        near = np.zeros((n, n), dtype=bool)
+        for i in range(n):
+            for j in range(i + 1, n):
+                d = _segment_distance(ls.starts[i], ends[i], ls.starts[j], ends[j])
+                near[i, j] = near[j, i] = d <= reach[i] + reach[j]
+        return near
+
+    def best(self, group: frozenset) -> tuple[np.ndarray, float]:
+        """Best common point of a group of global lane indices, and its margin."""
+        hit = self._best.get(group)
+        if hit is None:
+            hit = self._best[group] = best_common_point(self.lanes, sorted(group))
+        return hit
+
+    def margin(self, group: frozenset) -> float:
+        """Common margin of a group: exact conic value for <= 3 lanes, by Helly's theorem beyond.
+
+        In the plane, convex sets `{margin_l >= tau}` share a point iff every three of them do,
+        so a group's best common margin is the least over its triples.
+        """
+        if len(group) <= 3:
+            return self.best(group)[1]
+        items = sorted(group)
+        return min(self.best(frozenset(t))[1] for t in itertools.combinations(items, 3))
+
+    def feasible_groups(self, members, limit: int = 20000) -> dict[frozenset, float]:
+        """Every group of `members` (global lane indices) with a common margin > tol.
+
+        Depth-first; a group's margin is updated from its new triples only (Helly). At most
+        `limit` groups are enumerated.
+        """
+        members = sorted(members)
+        found: dict[frozenset, float] = {}
+
+        def grow(group: tuple, margin: float, start: int):
+            for pos in range(start, len(members)):
+                if len(found) >= limit:
+                    return
+                i = members[pos]
+                if not all(self._near[i, j] for j in group):
+                    continue
+                new = self.best(frozenset(group + (i,)))[1] if len(group) < 3 else min(
+                    [margin] + [self.best(frozenset((a, b, i)))[1] for a, b in itertools.combinations(group, 2)])
+                if new > self.tol:
+                    found[frozenset(group + (i,))] = new
+                    grow(group + (i,), new, pos + 1)
+
+        grow((), np.inf, 0)
+        return found
+
+
+def _cover(lanes: list[int], groups: list[frozenset], m: int):
+    """Some <= m of `groups` covering `lanes` (exhaustive search), or None."""
+    order = sorted(groups, key=len, reverse=True)
+
+    def search(uncovered: frozenset, chosen: list):
+        if not uncovered:
+            return list(chosen)
+        if len(chosen) == m:
+            return None
+        first = min(uncovered)
+        for g in order:
+            if first in g:
+                found = search(uncovered - g, chosen + [g])
+                if found is not None:
+                    return found
+        return None
+
+    return search(frozenset(lanes), [])
+
+
+def formation_for_lanes(game: Game, lanes, *, kind: str = "lanes", label: str = "",
+                        cache: GroupCache | None = None, tol: float = 1e-9) -> Formation | None:
+    """The formation against `lanes` with the largest margin, or None if none exists.
+
+    `tol` (relative to the layout's diameter) is the least margin that counts as blocking.
+    """
+    cache = cache or GroupCache(game, tol=tol)
+    lanes = tuple(lanes)
+    members = sorted({cache.index[(lane.source, lane.target)] for lane in lanes})
+    m = game.pursuers
+    if m == 1:  # one group: every lane
+        whole = frozenset(members)
+        x, margin = cache.best(whole)
+        if margin <= cache.tol:
+            return None
+        return Formation(lanes, x[None, :].copy(), (lanes,), margin, kind, label)
+    feasible = cache.feasible_groups(members)
+    if not feasible:
+        return None
+    values = sorted(set(feasible.values()))
+    best = None
+    lo, hi = 0, len(values) - 1
+    while lo <= hi:  # largest threshold at which a cover exists
+        mid = (lo + hi) // 2
+        usable = [g for g, v in feasible.items() if v >= values[mid]]
+        maximal = [g for g in usable if not any(g < h for h in usable)]
+        cover = _cover(members, maximal, m)
+        if cover is None:
+            hi = mid - 1
+        else:
+            best, lo = cover, mid + 1
+    if best is None:
+        return None
+    # shrink each chosen group to the lanes it must cover, in order, to maximise its margin
+    remaining, groups = set(members), []
+    for g in sorted(best, key=lambda g: feasible[g]):
+        mine = frozenset(g & remaining) or g
+        remaining -= mine
+        groups.append(mine)
+    groups = [g for g in groups if g]
+    margin = min(cache.best(g)[1] for g in groups)
+    points = [cache.best(g)[0] for g in groups]
+    while len(points) < m:  # spare pursuers double the weakest group
+        weakest = min(range(len(groups)), key=lambda j: cache.best(groups[j])[1] if groups[j] else np.inf)
+        points.append(points[weakest].copy())
+        groups.append(frozenset())
+    all_lanes = game.layout.lanes
+    return Formation(lanes=lanes, positions=np.array(points),
+                     groups=tuple(tuple(all_lanes[i] for i in sorted(g)) for g in groups),
+                     margin=margin, kind=kind, label=label)
+
+
+def single_anchor_lanes(game: Game, anchor: int) -> tuple[Lane, ...]:
+    """Every lane out of `anchor`: blocking them all pins the evader resting there."""
+    return game.layout.lanes_from(anchor)
+
+
+def cut_lanes(game: Game, side) -> tuple[Lane, ...]:
+    """Every lane crossing the cut `side | rest`, in both directions."""
+    side = set(side)
+    return tuple(l for l in game.layout.lanes if (l.source in side) != (l.target in side))
+
+
+def leaving_lanes(game: Game, side) -> tuple[Lane, ...]:
+    """Every lane leaving the set `side`: confines an evader inside it."""
+    side = set(side)
+    return tuple(l for l in game.layout.lanes if l.source in side and l.target not in side)

@@ -1,0 +1,98 @@
+"""Interception regions of lanes and their signed margins (MODEL.md section 1).
+
+The region of lane `l = (s, t)` is `C_l = conv(Disc(p_s, r) U Disc(p_t, r + k |p_t - p_s|))`.
+Its *margin* at a point `x` is
+
+    margin_l(x) = max_{0 <= u <= |p_t - p_s|} ( r + k u - |x - p_s - u e_l| )
+
+(distance units; `e_l` the unit lane direction): the largest slack by which a pursuer starting at
+`x` reaches the ball in time. Outside `C_l` it is minus the Euclidean distance to `C_l`; inside it
+is positive and the disc of that radius about `x` lies in `C_l`. It is concave in `x`, so every
+superlevel set `{margin_l >= delta}` is convex. The maximiser `u*` has a closed form, which makes
+the margin exact up to rounding.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..game import Game
+from ..layout import Lane
+
+__all__ = ["LaneSet", "lane_set", "lane_margin", "margins", "blocked_lanes", "region_polygon"]
+
+
+@dataclass(frozen=True, eq=False)
+class LaneSet:
+    """Lanes as arrays for vectorised geometry: `starts`, `ends`, unit `directions` `(L, 2)`, `lengths (L,)`."""
+
+    sources: np.ndarray
+    targets: np.ndarray
+    starts: np.ndarray
+    ends: np.ndarray
+    directions: np.ndarray
+    lengths: np.ndarray
+    speed_ratio: float
+    capture_radius: float
+
+    def __len__(self) -> int:
+        return len(self.lengths)
+
+
+def lane_set(game: Game, lanes=None) -> LaneSet:
+    """Arrays for `lanes` (default: every lane of the layout) of `game`."""
+    lanes = game.layout.lanes if lanes is None else tuple(lanes)
+    p = game.layout.anchors
+    src = np.array([lane.source for lane in lanes], dtype=int)
+    dst = np.array([lane.target for lane in lanes], dtype=int)
+    vec = p[dst] - p[src] if len(lanes) else np.zeros((0, 2))
+    length = np.hypot(vec[:, 0], vec[:, 1])
+    return LaneSet(src, dst, p[src] if len(lanes) else vec, p[dst] if len(lanes) else vec, vec / np.where(length > 0, length, 1)[:, None],
+                   length, game.speed_ratio, game.capture_radius)
+
+
+def margins(lanes: LaneSet, points) -> np.ndarray:
+    """Margins of `points (..., 2)` against every lane: array `(..., L)`, distance units."""
+    x = np.asarray(points, dtype=float)[..., None, :] - lanes.starts
+    e = lanes.directions
+    along = x[..., 0] * e[:, 0] + x[..., 1] * e[:, 1]
+    across = np.abs(x[..., 0] * e[:, 1] - x[..., 1] * e[:, 0])
+    k, r = lanes.speed_ratio, lanes.capture_radius
+    if k < 1.0:
+        u = np.clip(along + across * (k / np.sqrt(1.0 - k * k)), 0.0, lanes.lengths)
+    else:
+        u = np.broadcast_to(lanes.lengths, along.shape)
+    return r + k * u - np.hypot(along - u, across)
+
+
+def lane_margin(game: Game, lane: Lane, points) -> np.ndarray:
+    """Margin of `points (..., 2)` against one lane of `game` (positive inside its region)."""
+    return margins(lane_set(game, [lane]), points)[..., 0]
+
+
+def blocked_lanes(game: Game, positions, *, tol: float = 1e-9) -> tuple[Lane, ...]:
+    """Lanes blocked by a configuration `positions (m, 2)`: some pursuer has margin >= `tol`."""
+    ls = lane_set(game)
+    m = margins(ls, np.asarray(positions, float).reshape(-1, 2)).max(axis=0)
+    return tuple(lane for lane, value in zip(game.layout.lanes, m) if value >= tol)
+
+
+def region_polygon(game: Game, lane: Lane, *, inner: bool = True, segments: int = 64) -> np.ndarray:
+    """A convex polygon `(K, 2)` inside (`inner=True`) or containing the region of `lane`.
+
+    Inner: hull of points on the two circles. Outer: hull of the circumscribed regular polygons.
+    """
+    from scipy.spatial import ConvexHull
+
+    p = game.layout.anchors
+    k, r = game.speed_ratio, game.capture_radius
+    angles = 2 * np.pi * np.arange(segments) / segments
+    ring = np.column_stack([np.cos(angles), np.sin(angles)])
+    grow = 1.0 if inner else 1.0 / np.cos(np.pi / segments)
+    r_end = r + k * lane.length
+    pts = [p[lane.target] + grow * r_end * ring]
+    pts.append(p[lane.source] + grow * r * ring if r > 0 else p[lane.source][None, :])
+    pts = np.vstack(pts)
+    return pts[ConvexHull(pts).vertices]

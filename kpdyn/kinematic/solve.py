@@ -1,0 +1,150 @@
+"""`solve(game)`: a certified verdict for the kinematic game (MODEL.md section 2)."""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..errors import InvalidInputError
+from ..game import Game
+from .catalog import centre, formation_catalog
+from .checker import CheckReport, check_strategy
+from .evader import EvaderCertificate, evader_certificate
+from .formations import GroupCache
+from .paper import paper_catalog
+from .strategy import Strategy, export_strategy
+from .synthesis import synthesise
+from .transitions import bottleneck_transition, greedy_bottleneck, distance_matrix
+
+__all__ = ["Solution", "solve", "OUTCOMES", "METHODS"]
+
+OUTCOMES = ("pursuers", "evader", "undecided")
+METHODS = ("general", "paper")
+
+
+@dataclass(frozen=True, eq=False)
+class Solution:
+    """The verdict for one game, with its certificate.
+
+    `outcome` is `"pursuers"` (a checked strategy with a hub: they win from every start),
+    `"evader"` (an evader certificate) or `"undecided"`. An undecided solution may still carry a
+    checked `strategy` without hub: it wins from its own nodes (`wins_from`).
+    """
+
+    game: Game
+    outcome: str
+    method: str
+    strategy: Strategy | None
+    evader_certificate: EvaderCertificate | None
+    check: CheckReport | None
+    message: str
+    timings: dict = field(default_factory=dict)
+    stats: dict = field(default_factory=dict)
+
+    @property
+    def success(self) -> bool:
+        """True when the verdict is certified either way."""
+        return self.outcome != "undecided"
+
+    @property
+    def wins_from(self) -> tuple[int, ...]:
+        """Anchors at which the (checked) strategy has nodes to win from."""
+        if self.strategy is None or self.check is None or not self.check.ok:
+            return ()
+        return self.strategy.anchors_covered
+
+    def summary(self) -> str:
+        """A few human-readable lines."""
+        g = self.game
+        lines = [f"layout {g.layout.name or '(points)'}: {g.layout.n} anchors, {g.pursuers} pursuer(s), "
+                 f"speed ratio k = {g.speed_ratio:.6g}, capture radius {g.capture_radius:g}",
+                 f"verdict: {self.outcome} ({self.method} method)", self.message]
+        if self.strategy is not None:
+            top = max((nd.rank for nd in self.strategy.nodes), default=0)
+            lines.append(f"strategy: {len(self.strategy.nodes)} nodes, highest rank {top}, "
+                         f"checker {'ok' if self.check and self.check.ok else 'FAILED'}")
+        lines.append("time: " + ", ".join(f"{k} {v:.3f} s" for k, v in self.timings.items()))
+        return "\n".join(lines)
+
+
+def _greedy_assignment(starts, targets):
+    return greedy_bottleneck(distance_matrix(starts, targets))
+
+
+def _hub_roots(syn, hub_index):
+    hub = syn.targets[hub_index]
+    roots = []
+    for s in range(len(syn.reached)):
+        for i, node in enumerate(syn.nodes):
+            if node.anchor != s:
+                continue
+            labels = []
+            for row in hub:
+                hits = [j for j in range(len(hub)) if j not in labels and np.array_equal(node.positions[j], row)]
+                if not hits:
+                    break
+                labels.append(hits[0])
+            if len(labels) == len(hub):
+                roots.append((i, labels))
+                break
+    return hub, roots
+
+
+def solve(game: Game, *, method: str = "general", tol: float = 1e-9, max_rounds: int = 60) -> Solution:
+    """Decide `game`: evader certificate first, else synthesise and check a pursuer strategy.
+
+    `method="general"` grows the strategy from every single-anchor, cut and leaving-set formation
+    with exact bottleneck transitions; `method="paper"` uses only the paper's chain of formations
+    and its greedy assignment. `tol` (relative to the layout diameter) is the least blocking
+    margin; `max_rounds` bounds the rank of the strategy.
+    """
+    if not isinstance(game, Game):
+        raise InvalidInputError(f"game must be a kpdyn.Game, got {type(game).__name__}")
+    if method not in METHODS:
+        raise InvalidInputError(f"method must be one of {METHODS}, got {method!r}")
+    timings = {}
+    t0 = time.perf_counter()
+    cert = evader_certificate(game)
+    timings["evader certificate"] = time.perf_counter() - t0
+    if cert is not None:
+        return Solution(game, "evader", method, None, cert, None, cert.reason, timings)
+    t0 = time.perf_counter()
+    cache = GroupCache(game, tol=tol)
+    if method == "general":
+        catalog = formation_catalog(game, cache=cache)
+        targets = [f.positions for f in catalog] + [centre(game)]
+        labels = [f.label for f in catalog] + ["centre"]
+        assignment = bottleneck_transition
+    else:
+        catalog = paper_catalog(game, cache=cache)
+        targets = [f.positions for f in catalog]
+        labels = [f.label for f in catalog]
+        assignment = _greedy_assignment
+    timings["formations"] = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    syn = synthesise(game, targets, labels, tol=tol, max_rounds=max_rounds, assignment=assignment)
+    timings["synthesis"] = time.perf_counter() - t0
+    stats = {"formations": len(catalog), "rounds": syn.rounds, "synthesis nodes": len(syn.nodes),
+             "line searches": syn.line_searches, "group solves": len(cache._best)}
+    if not syn.nodes:
+        return Solution(game, "undecided", method, None, None, None,
+                        "no single-anchor formation exists, and no evader certificate either", timings, stats)
+    if syn.hub is not None:
+        hub, roots = _hub_roots(syn, syn.hub)
+        strategy = export_strategy(syn, roots, hub)
+        message = f"pursuers win from every start: hub '{labels[syn.hub]}' is a node at every anchor"
+    else:
+        strategy = export_strategy(syn, [(i, range(game.pursuers)) for i in range(len(syn.nodes))])
+        message = (f"no hub found in {syn.rounds} rounds; the strategy wins only from its own "
+                   f"{len(strategy.nodes)} nodes")
+    t0 = time.perf_counter()
+    report = check_strategy(game, strategy)
+    timings["check"] = time.perf_counter() - t0
+    if not report.ok:
+        return Solution(game, "undecided", method, strategy, None, report,
+                        f"the synthesised strategy failed its check ({len(report.violations)} violations): "
+                        f"{report.violations[0]}", timings, stats)
+    outcome = "pursuers" if strategy.hub is not None else "undecided"
+    return Solution(game, outcome, method, strategy, None, report, message, timings, stats)

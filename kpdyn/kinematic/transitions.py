@@ -1,0 +1,134 @@
+"""Bottleneck transitions between pursuer configurations.
+
+Pursuers are identical points in the plane moving from a configuration
+``x`` (m, 2) to a configuration ``y`` (m, 2); each pursuer takes one target.
+The transition cost is the largest single move (bottleneck assignment).
+``bottleneck_assignment`` solves it exactly (threshold binary search plus
+bipartite matching); ``greedy_assignment``/``greedy_bottleneck`` reproduce
+the source paper's greedy (Algorithm 2) as a baseline, which can be worse.
+"""
+import numpy as np
+from scipy.optimize import linear_sum_assignment
+from scipy.sparse import csr_matrix
+from scipy.sparse.csgraph import maximum_bipartite_matching
+
+from kpdyn.errors import InvalidInputError  # a ValueError subclass
+
+__all__ = [
+    "distance_matrix",
+    "bottleneck_assignment",
+    "bottleneck_transition",
+    "greedy_assignment",
+    "greedy_bottleneck",
+]
+
+
+def _check_points(p, name):
+    p = np.asarray(p, dtype=float)
+    if p.ndim != 2 or p.shape[1] != 2:
+        raise InvalidInputError(f"{name} must be an (m, 2) array, got shape {p.shape}")
+    if not np.isfinite(p).all():
+        raise InvalidInputError(f"{name} must be finite (no NaN or inf)")
+    return p
+
+
+def _check_cost(cost):
+    c = np.asarray(cost, dtype=float)
+    if c.ndim != 2 or c.shape[0] != c.shape[1]:
+        raise InvalidInputError(f"cost must be a square (m, m) array, got shape {c.shape}")
+    if np.isnan(c).any() or np.isneginf(c).any():
+        raise InvalidInputError("cost must not contain NaN or -inf")
+    return c
+
+
+def _perfect(mask):
+    """True iff the bipartite graph given by the boolean (m, m) mask has a perfect matching."""
+    match = maximum_bipartite_matching(csr_matrix(mask.astype(np.int8)), perm_type="column")
+    return bool((match >= 0).all())
+
+
+def distance_matrix(starts, targets):
+    """Euclidean distances ``d[i, k] = |starts[i] - targets[k]|`` (length units), shape (m, m)."""
+    s = _check_points(starts, "starts")
+    t = _check_points(targets, "targets")
+    if s.shape != t.shape:
+        raise InvalidInputError(
+            f"targets must have the shape of starts {s.shape}, got shape {t.shape}")
+    diff = s[:, None, :] - t[None, :, :]
+    return np.hypot(diff[..., 0], diff[..., 1])
+
+
+def bottleneck_assignment(cost):
+    """Exact bottleneck assignment.
+
+    ``cost`` is (m, m), rows = pursuers, columns = targets (+inf allowed).
+    Returns ``(perm, value)`` with ``perm[i]`` the column of row ``i`` and
+    ``value = max_i cost[i, perm[i]]`` minimal over all permutations; among
+    optimal permutations the sum of costs is minimised.  If no finite
+    assignment exists, ``value`` is inf and ``perm`` is some permutation.
+    """
+    c = _check_cost(cost)
+    m = c.shape[0]
+    if m == 0:
+        return np.zeros(0, dtype=np.intp), 0.0
+    vals = np.unique(c[np.isfinite(c)])
+    if vals.size == 0 or not _perfect(c <= vals[-1]):
+        return np.arange(m, dtype=np.intp), float("inf")
+    lo, hi = 0, vals.size - 1          # invariant: vals[hi] is feasible
+    while lo < hi:
+        mid = (lo + hi) // 2
+        if _perfect(c <= vals[mid]):
+            hi = mid
+        else:
+            lo = mid + 1
+    t = vals[hi]
+    rows, cols = linear_sum_assignment(np.where(c <= t, c, np.inf))
+    perm = np.empty(m, dtype=np.intp)
+    perm[rows] = cols
+    return perm, float(c[np.arange(m), perm].max())
+
+
+def bottleneck_transition(starts, targets):
+    """Exact bottleneck transition between (m, 2) configurations; value in length units."""
+    return bottleneck_assignment(distance_matrix(starts, targets))
+
+
+def greedy_assignment(cost, threshold):
+    """Paper's greedy (Algorithm 2) at ``threshold`` (cost units).
+
+    Repeatedly picks the unassigned row with the fewest remaining targets of
+    cost <= threshold (ties: lowest index) and gives it its cheapest one
+    (ties: lowest column).  Returns ``perm`` or None if some row is left out.
+    """
+    c = _check_cost(cost)
+    if np.isnan(threshold):
+        raise InvalidInputError(f"threshold must not be NaN, got {threshold}")
+    m = c.shape[0]
+    avail = c <= threshold
+    perm = np.full(m, -1, dtype=np.intp)
+    for _ in range(m):
+        sizes = avail.sum(axis=1)      # assigned rows have size 0
+        cand = np.flatnonzero(sizes > 0)
+        if cand.size == 0:
+            break
+        a = cand[np.argmin(sizes[cand])]
+        ks = np.flatnonzero(avail[a])
+        k = ks[np.argmin(c[a, ks])]
+        perm[a] = k
+        avail[a, :] = False
+        avail[:, k] = False
+    return perm if (perm >= 0).all() else None
+
+
+def greedy_bottleneck(cost):
+    """Greedy baseline: smallest distinct cost value at which ``greedy_assignment``
+    succeeds; returns ``(perm, achieved max cost)``, or ``(perm, inf)`` if never."""
+    c = _check_cost(cost)
+    m = c.shape[0]
+    if m == 0:
+        return np.zeros(0, dtype=np.intp), 0.0
+    for t in np.unique(c):
+        perm = greedy_assignment(c, t)
+        if perm is not None:
+            return perm, float(c[np.arange(m), perm].max())
+    return np.arange(m, dtype=np.intp), float("inf")

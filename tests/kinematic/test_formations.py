@@ -1,0 +1,61 @@
+import math
+
+import numpy as np
+import pytest
+
+import kpdyn
+from kpdyn.kinematic.bounds import corollary_evader_bound
+from kpdyn.kinematic.formations import (GroupCache, cut_lanes, formation_for_lanes, leaving_lanes,
+                                        single_anchor_lanes)
+from kpdyn.kinematic.regions import lane_set, margins
+
+
+@pytest.mark.parametrize("n, m", [(5, 2), (6, 2), (6, 3), (7, 3), (8, 3)])
+def test_single_anchor_formation_appears_at_the_corollary_speed(n, m):
+    k0 = corollary_evader_bound(n, m)
+    below = kpdyn.Game(kpdyn.regular_polygon(n), m, k0 * (1 - 1e-3))
+    above = kpdyn.Game(kpdyn.regular_polygon(n), m, k0 * (1 + 1e-3))
+    assert formation_for_lanes(below, single_anchor_lanes(below, 0)) is None
+    f = formation_for_lanes(above, single_anchor_lanes(above, 0))
+    assert f is not None and f.margin > 0
+
+
+def test_formation_blocks_every_lane_with_its_margin():
+    game = kpdyn.Game(kpdyn.regular_polygon(5), 2, 0.33)
+    for lanes in (single_anchor_lanes(game, 2), cut_lanes(game, [2, 3]), leaving_lanes(game, [0, 1])):
+        f = formation_for_lanes(game, lanes)
+        ls = lane_set(game, lanes)
+        best = margins(ls, f.positions).max(axis=0)
+        assert np.all(best >= f.margin - 1e-12)
+        assert f.positions.shape == (2, 2)
+
+
+def test_group_margin_is_the_grid_maximum():
+    """The cone program's margin is at least the best margin on a fine grid, and close to it."""
+    game = kpdyn.Game(kpdyn.regular_polygon(5), 2, 0.32)
+    cache = GroupCache(game)
+    group = frozenset([cache.index[(0, 1)], cache.index[(0, 2)]])
+    x, margin = cache.best(group)
+    xs = np.linspace(-1.2, 1.2, 1201)
+    grid = np.stack(np.meshgrid(xs, xs), -1).reshape(-1, 2)
+    m = margins(cache.lanes, grid)[:, sorted(group)].min(axis=1)
+    step = xs[1] - xs[0]
+    assert margin >= m.max() - 1e-12
+    assert margin - m.max() <= step  # margins are 1-Lipschitz, so the grid is within one step
+
+
+def test_helly_margin_matches_direct_solve():
+    game = kpdyn.Game(kpdyn.regular_polygon(5), 1, 0.85)
+    cache = GroupCache(game)
+    group = frozenset(cache.index[(0, t)] for t in range(1, 5))
+    direct = cache.best(group)[1]
+    assert cache.margin(group) == pytest.approx(direct, abs=1e-7)
+
+
+def test_sliver_is_found_exactly():
+    """One pursuer just above cos(pi/5): the common region is a sliver a grid would miss."""
+    k = math.cos(math.pi / 5) + 1e-4
+    game = kpdyn.Game(kpdyn.regular_polygon(5), 1, k)
+    f = formation_for_lanes(game, single_anchor_lanes(game, 0))
+    assert f is not None and 0 < f.margin < 1e-3
+    assert np.all(margins(lane_set(game, single_anchor_lanes(game, 0)), f.positions) > 0)

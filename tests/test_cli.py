@@ -1,0 +1,55 @@
+import subprocess
+import sys
+
+import pytest
+
+from kpdyn.cli import main
+
+
+def run(*args):
+    return subprocess.run([sys.executable, "-m", "kpdyn.cli", *args], capture_output=True, text=True)
+
+
+def test_solve_prints_verdict(capsys):
+    assert main(["solve", "--layout", "regular:4", "--pursuers", "3", "--speed", "0.05"]) == 0
+    out = capsys.readouterr().out
+    assert "verdict: pursuers" in out and "time:" in out
+
+
+def test_critical_speed_prints_bracket(capsys):
+    assert main(["critical-speed", "--layout", "regular:3", "--pursuers", "1", "--tol", "0.01"]) == 0
+    out = capsys.readouterr().out
+    assert "critical speed ratio k* in [0.500000," in out
+
+
+@pytest.mark.parametrize("args, needle", [
+    (["solve", "--layout", "regular:1", "--pursuers", "1", "--speed", "1"], "n must be"),
+    (["solve", "--layout", "regular:4", "--pursuers", "0", "--speed", "1"], "pursuers"),
+    (["solve", "--layout", "regular:4", "--pursuers", "1", "--speed", "-1"], "pursuer_speed"),
+    (["solve", "--layout", "regular:4", "--pursuers", "1", "--speed", "nan"], "pursuer_speed"),
+    (["solve", "--layout", "regular:4", "--pursuers", "1", "--speed", "1", "--capture-radius", "-1"],
+     "capture_radius"),
+    (["solve", "--layout", "/nonexistent.txt", "--pursuers", "1", "--speed", "1"], "cannot read"),
+    (["solve", "--layout", "regular:4", "--pursuers", "x", "--speed", "1"], "invalid int"),
+])
+def test_bad_input_exits_2_with_one_line(args, needle):
+    res = run(*args)
+    assert res.returncode == 2
+    lines = res.stderr.strip().splitlines()
+    assert len(lines) == 1 and needle in lines[0] and "Traceback" not in res.stderr
+
+
+@pytest.mark.parametrize("text, needle", [("0 0\n1 1 1\n", ":2:"), ("0 0\n0 0\n", "coincide"),
+                                          ("0 0\n", "at least 2"), ("0 0\nnan 1\n", "not finite")])
+def test_malformed_points_file(tmp_path, text, needle):
+    f = tmp_path / "pts.txt"
+    f.write_text(text)
+    res = run("solve", "--layout", str(f), "--pursuers", "1", "--speed", "0.5")
+    assert res.returncode == 2 and needle in res.stderr and "Traceback" not in res.stderr
+
+
+def test_points_file_solves(tmp_path):
+    f = tmp_path / "square.txt"
+    f.write_text("# a square\n1 0\n0 1\n-1 0\n0 -1\n")
+    res = run("solve", "--layout", str(f), "--pursuers", "3", "--speed", "0.05")
+    assert res.returncode == 0 and "verdict: pursuers" in res.stdout
