@@ -1,0 +1,50 @@
+import math
+
+import numpy as np
+import pytest
+
+import kpdyn
+from kpdyn.kinematic.bounds import corollary_evader_bound
+
+
+def check_bracket(b, n, m):
+    assert b.low <= b.high
+    assert b.high >= corollary_evader_bound(n, m) - 1e-12  # no pursuer win below the corollary
+    sol = b.high_solution
+    assert sol.outcome == "pursuers" and sol.strategy.hub is not None
+    assert kpdyn.check_strategy(sol.game, sol.strategy).ok
+
+
+@pytest.mark.parametrize("n", [3, 4, 5])
+def test_one_pursuer_bracket_is_tight(n):
+    b = kpdyn.critical_speed(kpdyn.regular_polygon(n), 1, tol=1e-3)
+    check_bracket(b, n, 1)
+    assert b.low == pytest.approx(math.cos(math.pi / n), abs=1e-12)
+    assert math.cos(math.pi / n) <= b.high <= math.cos(math.pi / n) + 0.005
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("n", range(6, 11))
+def test_one_pursuer_bracket_is_tight_large_n(n):
+    b = kpdyn.critical_speed(kpdyn.regular_polygon(n), 1, tol=1e-3)
+    check_bracket(b, n, 1)
+    assert math.cos(math.pi / n) <= b.high <= math.cos(math.pi / n) + 0.005
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_random_irregular_layouts_have_ordered_brackets(seed):
+    rng = np.random.default_rng(seed)
+    while True:
+        pts = rng.uniform(-1, 1, (4, 2))
+        d = np.linalg.norm(pts[:, None] - pts[None], axis=-1) + np.eye(4)
+        if d.min() > 0.3:
+            break
+    b = kpdyn.critical_speed(kpdyn.Layout(pts), 1, tol=0.02)
+    assert b.low <= b.high
+    if math.isfinite(b.high):
+        assert kpdyn.check_strategy(b.high_solution.game, b.high_solution.strategy).ok
+
+
+def test_paper_method_is_certified_too():
+    sol = kpdyn.solve(kpdyn.Game(kpdyn.regular_polygon(5), 4, 0.05), method="paper")
+    assert sol.outcome == "pursuers" and kpdyn.check_strategy(sol.game, sol.strategy).ok
