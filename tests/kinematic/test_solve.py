@@ -103,3 +103,8 @@ def test_checker_rejects_a_false_close_in():
 def test_bad_method():
     with pytest.raises(ValueError, match="method"):
         kpdyn.solve(kpdyn.Game(kpdyn.regular_polygon(4), 1, 0.8), method="fast")
+
+
+def test_pentagon_two_pursuers_certified_at_041():
+    """kpdyn's own number (waiting evader): a hub strategy at k = 0.41, checked."""
+    assert_certified(kpdyn.solve(kpdyn.Game(kpdyn.regular_polygon(5), 2, 0.41)))

@@ -1,0 +1,17 @@
+import importlib.util
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def load(name):
+    spec = importlib.util.spec_from_file_location(name, ROOT / "examples" / f"{name}.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_reproduce_brackets_runs(capsys):
+    load("01_reproduce_brackets").main(["--cases", "3:1,4:3", "--tol", "0.01"])
+    out = capsys.readouterr().out.splitlines()
+    assert len(out) == 3 and out[1].split()[:2] == ["3", "1"]
