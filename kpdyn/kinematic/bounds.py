@@ -30,11 +30,12 @@ def corollary_evader_bound(n: int, m: int) -> float:
 
 
 def paper_lemma_formula(n: int) -> float:
-    """The lemma's stated condition solved for k: `c k / l <= 1/tan(alpha) + 1/tan(gamma)`.
+    """The lemma's condition read literally, solved for the least `k` on a 1e-4 grid.
 
-    With `alpha = pi/2 - 2pi/n`, `gamma = pi/n - asin(1/k)`... the paper's notation mixes `v_c`
-    and `v_p`; read literally with `v_c/v_p = k` and `c = l / (2 sin(pi/2n))` this returns the
-    smallest `k` satisfying it (bisection), or NaN where no `k` in (0, 1) does.
+    Paper: `alpha = pi/2 - 2pi/n`, `gamma = pi/n - asin(k) >= 0`, `c = l / (2 sin(pi/2n))` and
+    `c k_p / (l k) <= 1/tan(alpha) + 1/tan(gamma)`; taking the ratio `v_p/v_c` on the left as
+    `1/k` gives 0.291, 0.252, 0.219 for n = 7, 9, 11, not the paper's 0.323, 0.262, 0.223: the
+    printed numbers do not follow from the printed formula. NaN if no `k` in (0, 1) satisfies it.
     """
     alpha = math.pi / 2 - 2 * math.pi / n
 

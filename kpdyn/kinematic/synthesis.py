@@ -18,7 +18,6 @@ most one node per (anchor, target): the one closest to `W`. A target reached at 
 from __future__ import annotations
 
 import itertools
-import math
 from dataclasses import dataclass, field
 
 import numpy as np

@@ -58,3 +58,11 @@ def test_evader_keeps_to_a_subset():
     cert = evader_speed_bound(kpdyn.Layout(far), 1)
     assert cert.anchors == (0, 1, 2, 3, 4)
     assert cert.speed_bound == pytest.approx(math.cos(math.pi / 5), abs=1e-12)
+
+
+def test_paper_lemma_formula_does_not_give_the_printed_numbers():
+    from kpdyn.kinematic.bounds import PAPER_LEMMA_SPEEDS, paper_lemma_formula
+
+    for n, m in PAPER_LEMMA_SPEEDS:
+        literal = paper_lemma_formula(n)
+        assert corollary_evader_bound(n, m) < literal < PAPER_LEMMA_SPEEDS[(n, m)]
