@@ -11,7 +11,7 @@ import numpy as np
 from ..game import Game
 from .formations import Formation, GroupCache, cut_lanes, formation_for_lanes, leaving_lanes, single_anchor_lanes
 
-__all__ = ["angular_order", "contiguous_sets", "formation_catalog", "centre"]
+__all__ = ["angular_order", "contiguous_sets", "formations_of", "formation_catalog", "centre"]
 
 
 def angular_order(game: Game) -> list[int]:
@@ -38,23 +38,25 @@ def centre(game: Game) -> np.ndarray:
     return np.repeat(game.layout.anchors.mean(axis=0)[None, :], game.pursuers, axis=0)
 
 
+_LANES = {"anchor": lambda game, side: single_anchor_lanes(game, side[0]), "cut": cut_lanes,
+          "leaving": leaving_lanes}
+
+
+def formations_of(game: Game, kind: str, sides, cache: GroupCache) -> list[Formation]:
+    """The existing formations of one `kind` ("anchor", "cut", "leaving") over anchor sets `sides`."""
+    found = []
+    for side in sides:
+        label = f"anchor {side[0]}" if kind == "anchor" else f"{kind} {set(side)}"
+        f = formation_for_lanes(game, _LANES[kind](game, side), kind=kind, label=label, cache=cache)
+        if f is not None:
+            found.append(f)
+    return found
+
+
 def formation_catalog(game: Game, *, cache: GroupCache | None = None, tol: float = 1e-9) -> list[Formation]:
     """Every existing single-anchor, contiguous cut and contiguous leaving-set formation."""
     cache = cache or GroupCache(game, tol=tol)
     n = game.layout.n
-    found = []
-    for s in range(n):
-        f = formation_for_lanes(game, single_anchor_lanes(game, s), kind="anchor", label=f"anchor {s}",
-                                cache=cache)
-        if f is not None:
-            found.append(f)
-    for side in contiguous_sets(game, range(1, n // 2 + 1)):
-        f = formation_for_lanes(game, cut_lanes(game, side), kind="cut", label=f"cut {set(side)}", cache=cache)
-        if f is not None:
-            found.append(f)
-    for side in contiguous_sets(game, range(2, n)):
-        f = formation_for_lanes(game, leaving_lanes(game, side), kind="leaving", label=f"leaving {set(side)}",
-                                cache=cache)
-        if f is not None:
-            found.append(f)
-    return found
+    return (formations_of(game, "anchor", [(s,) for s in range(n)], cache)
+            + formations_of(game, "cut", contiguous_sets(game, range(1, n // 2 + 1)), cache)
+            + formations_of(game, "leaving", contiguous_sets(game, range(2, n)), cache))

@@ -82,6 +82,11 @@ class GroupCache:
                 near[i, j] = near[j, i] = d <= reach[i] + reach[j]
         return near
 
+    @property
+    def solves(self) -> int:
+        """Cone programs solved so far."""
+        return len(self._best)
+
     def best(self, group: frozenset) -> tuple[np.ndarray, float]:
         """Best common point of a group of global lane indices, and its margin."""
         hit = self._best.get(group)

@@ -10,8 +10,8 @@ from __future__ import annotations
 import math
 
 from ..game import Game
-from .catalog import contiguous_sets
-from .formations import Formation, GroupCache, formation_for_lanes, leaving_lanes, single_anchor_lanes
+from .catalog import contiguous_sets, formations_of
+from .formations import Formation, GroupCache
 
 __all__ = ["paper_catalog"]
 
@@ -20,14 +20,5 @@ def paper_catalog(game: Game, *, cache: GroupCache | None = None) -> list[Format
     """Formations against runs of i = ceil(n/2), ..., 1 consecutive anchors."""
     cache = cache or GroupCache(game)
     n = game.layout.n
-    found = []
-    for s in range(n):
-        f = formation_for_lanes(game, single_anchor_lanes(game, s), kind="anchor", label=f"anchor {s}", cache=cache)
-        if f is not None:
-            found.append(f)
-    for side in contiguous_sets(game, range(2, math.ceil(n / 2) + 1)):
-        f = formation_for_lanes(game, leaving_lanes(game, side), kind="leaving", label=f"leaving {set(side)}",
-                                cache=cache)
-        if f is not None:
-            found.append(f)
-    return found
+    return (formations_of(game, "anchor", [(s,) for s in range(n)], cache)
+            + formations_of(game, "leaving", contiguous_sets(game, range(2, math.ceil(n / 2) + 1)), cache))

@@ -127,7 +127,7 @@ def solve(game: Game, *, method: str = "general", tol: float = 1e-9, max_rounds:
     syn = synthesise(game, targets, labels, tol=tol, max_rounds=max_rounds, assignment=assignment)
     timings["synthesis"] = time.perf_counter() - t0
     stats = {"formations": len(catalog), "rounds": syn.rounds, "synthesis nodes": len(syn.nodes),
-             "line searches": syn.line_searches, "group solves": len(cache._best)}
+             "line searches": syn.line_searches, "group solves": cache.solves}
     if not syn.nodes:
         return Solution(game, "undecided", method, None, None, None,
                         "no single-anchor formation exists, and no evader certificate either", timings, stats)
