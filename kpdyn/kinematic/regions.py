@@ -21,7 +21,7 @@ import numpy as np
 from ..game import Game
 from ..layout import Lane
 
-__all__ = ["LaneSet", "lane_set", "lane_margin", "margins", "blocked_lanes", "region_polygon"]
+__all__ = ["LaneSet", "lane_set", "lane_margin", "margins", "paired_margins", "blocked_lanes", "region_polygon"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -53,18 +53,29 @@ def lane_set(game: Game, lanes=None) -> LaneSet:
                    length, game.speed_ratio, game.capture_radius)
 
 
-def margins(lanes: LaneSet, points) -> np.ndarray:
-    """Margins of `points (..., 2)` against every lane: array `(..., L)`, distance units."""
-    x = np.asarray(points, dtype=float)[..., None, :] - lanes.starts
-    e = lanes.directions
+def _kernel(lanes: LaneSet, index, x) -> np.ndarray:
+    """Margins of offsets-to-be `x (..., I, 2)` against lanes `index` (broadcast over `...`)."""
+    x = x - lanes.starts[index]
+    e = lanes.directions[index]
     along = x[..., 0] * e[:, 0] + x[..., 1] * e[:, 1]
     across = np.abs(x[..., 0] * e[:, 1] - x[..., 1] * e[:, 0])
     k, r = lanes.speed_ratio, lanes.capture_radius
+    d = lanes.lengths[index]
     if k < 1.0:
-        u = np.clip(along + across * (k / np.sqrt(1.0 - k * k)), 0.0, lanes.lengths)
+        u = np.clip(along + across * (k / np.sqrt(1.0 - k * k)), 0.0, d)
     else:
-        u = np.broadcast_to(lanes.lengths, along.shape)
+        u = np.broadcast_to(d, along.shape)
     return r + k * u - np.hypot(along - u, across)
+
+
+def margins(lanes: LaneSet, points) -> np.ndarray:
+    """Margins of `points (..., 2)` against every lane: array `(..., L)`, distance units."""
+    return _kernel(lanes, slice(None), np.asarray(points, dtype=float)[..., None, :])
+
+
+def paired_margins(lanes: LaneSet, index, points) -> np.ndarray:
+    """Margin of each point `points[..., i, :]` against lane `index[i]` only: array `(..., I)`."""
+    return _kernel(lanes, np.asarray(index, dtype=int), np.asarray(points, dtype=float))
 
 
 def lane_margin(game: Game, lane: Lane, points) -> np.ndarray:

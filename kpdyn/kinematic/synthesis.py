@@ -23,7 +23,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..game import Game
-from .regions import lane_set, margins
+from .regions import lane_set, margins, paired_margins
 from .transitions import bottleneck_transition
 
 __all__ = ["SynthesisNode", "Synthesis", "synthesise"]
@@ -101,13 +101,13 @@ class _Synthesiser:
         lam = np.where((m0 >= self.delta) & (m1 >= self.delta), 1.0, lam)
         todo = (m0 >= self.delta) & (m1 < self.delta)
         if todo.any():
-            lo, hi = np.zeros(todo.shape), np.ones(todo.shape)
-            for _ in range(48):  # margin is concave along the line: the superlevel set is [0, root]
+            j, l = np.nonzero(todo)
+            lo, hi = np.zeros(len(j)), np.ones(len(j))
+            for _ in range(40):  # margin is concave along the line: the superlevel set is [0, root]
                 mid = 0.5 * (lo + hi)
-                ok = margins(ls, y[:, None, :] + mid[..., None] * d[:, None, :])
-                ok = np.take_along_axis(ok, np.arange(ok.shape[-1])[None, :, None], axis=-1)[..., 0] >= self.delta
+                ok = paired_margins(ls, l, y[j] + mid[:, None] * d[j]) >= self.delta
                 lo, hi = np.where(ok, mid, lo), np.where(ok, hi, mid)
-            lam = np.where(todo, lo, lam)
+            lam[j, l] = lo
         return lam
 
     def _response_steps(self, y, d, z, reach):

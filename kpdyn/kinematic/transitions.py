@@ -7,6 +7,8 @@ The transition cost is the largest single move (bottleneck assignment).
 bipartite matching); ``greedy_assignment``/``greedy_bottleneck`` reproduce
 the source paper's greedy (Algorithm 2) as a baseline, which can be worse.
 """
+import itertools
+
 import numpy as np
 from scipy.optimize import linear_sum_assignment
 from scipy.sparse import csr_matrix
@@ -47,6 +49,23 @@ def _perfect(mask):
     return bool((match >= 0).all())
 
 
+_PERMS = {}
+
+
+def _enumerated(c):
+    """Bottleneck assignment of a small (m <= 5) finite matrix by enumerating permutations."""
+    m = c.shape[0]
+    perms = _PERMS.get(m)
+    if perms is None:
+        perms = _PERMS[m] = np.array(list(itertools.permutations(range(m))), dtype=np.intp)
+    picked = c[np.arange(m), perms]  # (m!, m)
+    worst = picked.max(axis=1)
+    best = worst.min()
+    tied = np.flatnonzero(worst == best)
+    k = tied[np.argmin(picked[tied].sum(axis=1))]
+    return perms[k].copy(), float(best)
+
+
 def distance_matrix(starts, targets):
     """Euclidean distances ``d[i, k] = |starts[i] - targets[k]|`` (length units), shape (m, m)."""
     s = _check_points(starts, "starts")
@@ -71,6 +90,8 @@ def bottleneck_assignment(cost):
     m = c.shape[0]
     if m == 0:
         return np.zeros(0, dtype=np.intp), 0.0
+    if m <= 5 and np.isfinite(c).all():
+        return _enumerated(c)
     vals = np.unique(c[np.isfinite(c)])
     if vals.size == 0 or not _perfect(c <= vals[-1]):
         return np.arange(m, dtype=np.intp), float("inf")
