@@ -21,7 +21,7 @@ import numpy as np
 from ..game import Game
 from ..layout import Lane
 
-__all__ = ["LaneSet", "lane_set", "lane_margin", "margins", "paired_margins", "blocked_lanes", "region_polygon"]
+__all__ = ["LaneSet", "lane_set", "lane_margin", "margins", "paired_margins", "exit_steps", "blocked_lanes", "region_polygon"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -107,3 +107,57 @@ def region_polygon(game: Game, lane: Lane, *, inner: bool = True, segments: int 
     pts.append(p[lane.source] + grow * r * ring if r > 0 else p[lane.source][None, :])
     pts = np.vstack(pts)
     return pts[ConvexHull(pts).vertices]
+
+
+def exit_steps(lanes: LaneSet, index, starts, moves, level: float) -> np.ndarray:
+    """Largest `lam in [0, 1]` with `margin_{index[i]}(starts[i] + lam moves[i]) >= level`.
+
+    Closed form: the superlevel set is the convex hull of two discs (radii shrunk by `level`),
+    i.e. the two discs and the trapezoid between their outer tangents; the exit along a ray is
+    the largest exit from those three pieces. Assumes every start is in the set (else -inf
+    or a value from a piece the ray meets later). Vectorised over `i`.
+    """
+    i = np.asarray(index, dtype=int)
+    q, v = np.asarray(starts, float), np.asarray(moves, float)
+    k, r = lanes.speed_ratio, lanes.capture_radius
+    e, p, L = lanes.directions[i], lanes.starts[i], lanes.lengths[i]
+    u0 = np.minimum(max(0.0, (level - r) / k), L)
+    a0, a1 = p + u0[:, None] * e, p + L[:, None] * e
+    r0, r1 = r + k * u0 - level, r + k * L - level
+
+    def disc_exit(c, rad):
+        w = q - c
+        A = np.einsum("ij,ij->i", v, v)
+        B = 2 * np.einsum("ij,ij->i", w, v)
+        C = np.einsum("ij,ij->i", w, w) - rad * rad
+        disc = B * B - 4 * A * C
+        with np.errstate(invalid="ignore", divide="ignore"):
+            root = (-B + np.sqrt(np.maximum(disc, 0.0))) / (2 * A)
+        root = np.where(A > 0, root, np.where(C <= 0, np.inf, -np.inf))
+        return np.where((disc >= 0) & (rad >= 0), root, -np.inf)
+
+    out = np.maximum(disc_exit(a0, r0), disc_exit(a1, r1))
+    D = L - u0
+    with np.errstate(invalid="ignore", divide="ignore"):
+        sphi = np.where(D > 0, (r1 - r0) / D, 2.0)
+    trap = sphi < 1.0
+    cphi = np.sqrt(np.clip(1 - sphi * sphi, 0, None))
+    perp = np.column_stack([-e[:, 1], e[:, 0]])
+    lo, hi = np.zeros(len(i)), np.full(len(i), np.inf)
+    inside = np.ones(len(i), dtype=bool)
+    planes = []
+    for sign in (1.0, -1.0):
+        n = -sphi[:, None] * e + sign * cphi[:, None] * perp
+        planes.append((n, np.einsum("ij,ij->i", n, a0) + r0))
+    planes.append((-e, -(np.einsum("ij,ij->i", e, a0) - r0 * sphi)))
+    planes.append((e, np.einsum("ij,ij->i", e, a1) - r1 * sphi))
+    for n, h in planes:
+        nv = np.einsum("ij,ij->i", n, v)
+        slack = h - np.einsum("ij,ij->i", n, q)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            t = slack / nv
+        hi = np.where(nv > 0, np.minimum(hi, t), hi)
+        lo = np.where(nv < 0, np.maximum(lo, t), lo)
+        inside &= (nv != 0) | (slack >= 0)
+    trap_exit = np.where(trap & inside & (lo <= hi), hi, -np.inf)
+    return np.clip(np.maximum(out, trap_exit), -np.inf, 1.0)

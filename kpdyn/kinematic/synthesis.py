@@ -23,7 +23,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..game import Game
-from .regions import lane_set, margins, paired_margins
+from .regions import exit_steps, lane_set, margins, paired_margins
 from .transitions import bottleneck_transition
 
 __all__ = ["SynthesisNode", "Synthesis", "synthesise"]
@@ -78,6 +78,11 @@ class _Synthesiser:
         self.perms = _permutations(self.m)
         self.nodes: list[SynthesisNode] = []
         self.by_anchor = [[] for _ in range(self.n)]
+        self.born: list[int] = []  # round each node was made in
+        self._distances: dict[tuple[int, int], float] = {}
+        # who moves in a line search: everybody, or one pursuer alone (the others hold still)
+        eye = np.eye(self.m, dtype=bool)
+        self.movers = [np.ones(self.m, dtype=bool)] + ([row for row in eye] if self.m > 1 else [])
         self.searches = 0
 
     # -- nodes -------------------------------------------------------------------------------
@@ -86,85 +91,121 @@ class _Synthesiser:
             return True
         return bool(np.all(margins(self.lanes[s], x).max(axis=0) >= self.delta))
 
-    def add(self, node: SynthesisNode) -> int:
+    def add(self, node: SynthesisNode, born: int = 0) -> int:
         self.nodes.append(node)
+        self.born.append(born)
         self.by_anchor[node.anchor].append(len(self.nodes) - 1)
         return len(self.nodes) - 1
 
     # -- one exact line search ---------------------------------------------------------------
-    def _hold_steps(self, s, y, d):
-        """Largest step along `d` keeping each pursuer's margin >= delta, per (pursuer, lane)."""
+    def _hold_steps(self, s, y, d, floor):
+        """Largest step along `d` keeping each pursuer's margin >= delta, per (pursuer, lane).
+
+        Only steps above `floor[l]` (what responses already give) are resolved exactly; below it
+        the value is a valid lower bound.
+        """
         ls = self.lanes[s]
-        m0 = margins(ls, y)  # (m, L)
-        lam = np.where(m0 >= self.delta, 0.0, -np.inf)
-        m1 = margins(ls, y + d)
-        lam = np.where((m0 >= self.delta) & (m1 >= self.delta), 1.0, lam)
-        todo = (m0 >= self.delta) & (m1 < self.delta)
-        if todo.any():
-            j, l = np.nonzero(todo)
-            lo, hi = np.zeros(len(j)), np.ones(len(j))
-            for _ in range(40):  # margin is concave along the line: the superlevel set is [0, root]
-                mid = 0.5 * (lo + hi)
-                ok = paired_margins(ls, l, y[j] + mid[:, None] * d[j]) >= self.delta
-                lo, hi = np.where(ok, mid, lo), np.where(ok, hi, mid)
+        m0 = margins(ls, y) >= self.delta  # (m, L)
+        m1 = margins(ls, y + d) >= self.delta
+        lam = np.where(m0, np.where(m1, 1.0, 0.0), -np.inf)
+        j, l = np.nonzero(m0 & ~m1)
+        if len(j):
+            lo = np.clip(floor[l], 0.0, 1.0)
+            keep = paired_margins(ls, l, y[j] + lo[:, None] * d[j]) >= self.delta
+            j, l, lo = j[keep], l[keep], lo[keep]
+            step = np.maximum(exit_steps(ls, l, y[j], d[j], 2 * self.delta), lo)  # 2x: rounding room
+            ok = paired_margins(ls, l, y[j] + step[:, None] * d[j]) >= self.delta
+            bad = ~ok  # rounding at the boundary: fall back to bisection from the floor
+            if bad.any():
+                b_lo, b_hi = lo[bad], np.ones(int(bad.sum()))
+                for _ in range(40):  # margin is concave along the line: [0, root]
+                    mid = 0.5 * (b_lo + b_hi)
+                    good = paired_margins(ls, l[bad], y[j[bad]] + mid[:, None] * d[j[bad]]) >= self.delta
+                    b_lo, b_hi = np.where(good, mid, b_lo), np.where(good, b_hi, mid)
+                step[bad] = b_lo
+            lo = step
             lam[j, l] = lo
         return lam
 
-    def _response_steps(self, y, d, z, reach):
-        """Largest step along `d` for which nodes `z (N, m, 2)` answer, for every pursuer perm."""
+    def _response_steps(self, s, y, d, pool):
+        """Largest step along `d` answered by some node, per lane out of `s`, and that node.
+
+        `pool` holds every node at the lanes' targets: positions `(N, m, 2)`, reach `(N,)`,
+        node ids, and the start of each lane's segment. Returns `(steps (L,), answers)`.
+        """
+        z, reach, ids, starts = pool
+        L = len(self.lanes[s])
+        if not len(ids):
+            return np.full(L, -np.inf), [None] * L
         zp = z[:, self.perms]  # (N, P, m, 2)
         e = y - zp
-        c = np.einsum("npjk,npjk->npj", e, e) - reach * reach
+        c = np.einsum("npjk,npjk->npj", e, e) - (reach * reach)[:, None, None]
         a = np.einsum("jk,jk->j", d, d)
         b = 2.0 * np.einsum("npjk,jk->npj", e, d)
         with np.errstate(invalid="ignore", divide="ignore"):
             root = (-b + np.sqrt(np.maximum(b * b - 4.0 * a * c, 0.0))) / (2.0 * a)
         root = np.where(a > 0, root, np.inf)
-        root = np.where(c <= 0, root, -np.inf)
-        return root.min(axis=-1)  # (N, P)
+        root = np.where(c <= 0, root, -np.inf).min(axis=-1)  # (N, P)
+        best_perm = root.argmax(axis=1)
+        value = root[np.arange(len(ids)), best_perm]
+        steps, answers = np.full(L, -np.inf), [None] * L
+        for li in range(L):
+            lo, hi = starts[li], starts[li + 1]
+            if hi > lo:
+                k = lo + int(np.argmax(value[lo:hi]))
+                steps[li] = value[k]
+                answers[li] = (int(ids[k]), self.perms[best_perm[k]])
+        return steps, answers
 
-    def line_search(self, s, y_id, w, snapshot):
+    def line_search(self, s, y_id, w, movers, pools):
+        """Largest step from node `y_id` towards target `w`, moving only pursuers `movers`."""
         y = self.nodes[y_id].positions
         target = self.targets[w]
         perm, _ = self.assignment(y, target)
-        d = target[perm] - y
+        d = (target[perm] - y) * movers[:, None]
         length = float(np.max(np.hypot(d[:, 0], d[:, 1])))
         if length < self.min_step:
             return None
         self.searches += 1
-        hold = self._hold_steps(s, y, d)  # (m, L)
-        ls = self.lanes[s]
-        lam = hold.max(axis=0)
-        answer = [None] * len(ls)
-        for li, t in enumerate(ls.targets):
-            ids, z = snapshot[t]
-            if not len(ids):
-                continue
-            steps = self._response_steps(y, d, z, self.reach[s][li])
-            flat = int(np.argmax(steps))
-            best = steps.flat[flat]
-            if best > lam[li]:
-                lam[li] = best
-                answer[li] = (ids[flat // len(self.perms)], self.perms[flat % len(self.perms)])
+        resp, answer = self._response_steps(s, y, d, pools[s])
+        hold = self._hold_steps(s, y, d, resp)  # (m, L)
+        lam = np.maximum(hold.max(axis=0), resp)
         step = min(1.0, float(lam.min()))
         if step * length < self.min_step:
             return None
-        x = target[perm].copy() if step >= 1.0 else y + step * d
+        hit = step >= 1.0 and bool(movers.all())
+        x = target[perm].copy() if hit else y + step * d
         held, responses = {}, {}
-        for li, t in enumerate(ls.targets):
+        for li, t in enumerate(self.lanes[s].targets):
             j = int(np.argmax(hold[:, li]))
             if hold[j, li] >= step:
                 held[int(t)] = j
             else:
                 responses[int(t)] = answer[li]
         node = SynthesisNode(s, x, -1, (y_id, np.arange(self.m)), responses, held, f"towards target {w}")
-        return node, (1.0 - step) * length, step >= 1.0
+        remaining = 0.0 if hit else self._distance_of(x, w)
+        return node, remaining, hit
+
+    def _pools(self):
+        """Per anchor `s`: every node at the targets of lanes out of `s`, grouped by lane."""
+        pools = []
+        for s in range(self.n):
+            z, reach, ids, starts = [], [], [], [0]
+            for li, t in enumerate(self.lanes[s].targets):
+                members = self.by_anchor[t]
+                ids += members
+                z += [self.nodes[i].positions for i in members]
+                reach += [self.reach[s][li]] * len(members)
+                starts.append(len(ids))
+            pools.append((np.array(z).reshape(len(ids), self.m, 2), np.array(reach), np.array(ids, dtype=int),
+                          starts))
+        return pools
 
     # -- rounds ------------------------------------------------------------------------------
     def run(self, labels) -> Synthesis:
         n, nt = self.n, len(self.targets)
         reached = np.zeros((n, nt), dtype=bool)
-        best = [dict() for _ in range(n)]  # target -> (node id, remaining distance)
+        best = [dict() for _ in range(n)]  # (target, movers) -> (node id, remaining distance)
         for s in range(n):
             for w, x in enumerate(self.targets):
                 if self.closes_in(s, x):
@@ -174,46 +215,59 @@ class _Synthesiser:
         hub = self._hub(reached)
         while hub is None and rounds < self.max_rounds:
             rounds += 1
-            snapshot = []
-            for t in range(n):
-                ids = np.array(self.by_anchor[t], dtype=int)
-                z = np.array([self.nodes[i].positions for i in ids]).reshape(len(ids), self.m, 2)
-                snapshot.append((ids, z))
+            snapshot = self._pools()
             added = 0
-            for s in range(n):
-                fresh = [i for i in self.by_anchor[s] if self.nodes[i].rank == rounds - 1 or rounds == 1]
-                for w in range(nt):
+            fresh = [[i for i in self.by_anchor[s] if self.born[i] == rounds - 1] for s in range(n)]
+            # targets nearest to being a hub first, so the round can stop as soon as one is
+            for w in sorted(range(nt), key=lambda w: -int(reached[:, w].sum())):
+                for s in range(n):
                     if reached[s, w]:
                         continue
-                    old = best[s].get(w)
-                    sources = [i for i in fresh if old is None or self._distance(i, w) < old[1]]
-                    if old is not None:
-                        sources.append(old[0])
-                    found = None
-                    for y_id in sources:
-                        out = self.line_search(s, y_id, w, snapshot)
-                        if out and (found is None or out[1] < found[1]):
-                            found = out
-                    if found is None:
-                        continue
-                    node, remaining, hit = found
-                    if old is not None and remaining > old[1] - self.min_step and not hit:
-                        continue
-                    if self.closes_in(s, node.positions):
-                        node.rank, node.reposition, node.responses, node.held = 0, None, {}, {}
-                    else:
-                        node.rank = rounds
-                    best[s][w] = (self.add(node), remaining)
-                    reached[s, w] |= hit
-                    added += 1
+                    for g, movers in enumerate(self.movers):
+                        added += self._advance(s, w, g, movers, fresh[s], best, reached, snapshot, rounds)
+                        if reached[s, w]:
+                            break
+                if reached[:, w].all():
+                    break
             hub = self._hub(reached)
             if not added:
                 break
         return Synthesis(self.nodes, self.targets, hub, rounds, self.searches, reached)
 
+    def _advance(self, s, w, g, movers, fresh, best, reached, snapshot, rounds) -> int:
+        """Best new node at `s` towards target `w` moving pursuers `movers`; 1 if one was added."""
+        old = best[s].get((w, g))
+        others = [v[0] for (w2, g2), v in best[s].items() if w2 == w and g2 != g and self.born[v[0]] < rounds]
+        sources = [i for i in fresh + others if old is None or self._distance(i, w) < old[1]]
+        if old is not None and self.born[old[0]] < rounds:
+            sources.append(old[0])
+        found = None
+        for y_id in dict.fromkeys(sources):
+            out = self.line_search(s, y_id, w, movers, snapshot)
+            if out and (found is None or out[1] < found[1]):
+                found = out
+        if found is None:
+            return 0
+        node, remaining, hit = found
+        if old is not None and remaining > old[1] - self.min_step and not hit:
+            return 0
+        if self.closes_in(s, node.positions):
+            node.rank, node.reposition, node.responses, node.held = 0, None, {}, {}
+        else:
+            node.rank = rounds
+        best[s][(w, g)] = (self.add(node, rounds), remaining)
+        reached[s, w] |= hit
+        return 1
+
     def _distance(self, i: int, w: int) -> float:
-        """Bottleneck distance from node `i` to target `w` (distance units)."""
-        return float(self.assignment(self.nodes[i].positions, self.targets[w])[1])
+        """Bottleneck distance from node `i` to target `w` (distance units), memoised."""
+        key = (i, w)
+        if key not in self._distances:
+            self._distances[key] = self._distance_of(self.nodes[i].positions, w)
+        return self._distances[key]
+
+    def _distance_of(self, x: np.ndarray, w: int) -> float:
+        return float(self.assignment(x, self.targets[w])[1])
 
     @staticmethod
     def _hub(reached):

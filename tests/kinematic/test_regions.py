@@ -1,3 +1,4 @@
+import pytest
 import numpy as np
 from hypothesis import given, strategies as st
 
@@ -57,3 +58,24 @@ def test_blocked_lanes_uses_margin():
     blocked = kpdyn.kinematic.blocked_lanes(game, p[[1]])
     assert {(l.source, l.target) for l in blocked} >= {(0, 1), (2, 1), (3, 1)}
     assert all(l.source != 1 for l in blocked)  # margin 0 at the apex is not blocking
+
+
+@pytest.mark.parametrize("k, r", [(0.3, 0.0), (0.8, 0.1), (1.3, 0.0), (0.05, 0.0)])
+def test_exit_steps_match_a_sampled_ray(k, r):
+    from kpdyn.kinematic.regions import exit_steps, paired_margins
+
+    game = kpdyn.Game(kpdyn.regular_polygon(5), 1, k, capture_radius=r)
+    ls = lane_set(game)
+    rng = np.random.default_rng(7)
+    idx = rng.integers(0, len(ls), 3000)
+    q, v = rng.uniform(-1.2, 1.2, (3000, 2)), rng.uniform(-1.5, 1.5, (3000, 2))
+    inside = paired_margins(ls, idx, q) >= 1e-9
+    idx, q, v = idx[inside], q[inside], v[inside]
+    exact = exit_steps(ls, idx, q, v, 1e-9)
+    lam = np.linspace(0, 1, 2001)
+    pts = (q[:, None] + lam[None, :, None] * v[:, None]).reshape(-1, 2)
+    ok = (paired_margins(ls, np.repeat(idx, len(lam)), pts) >= 1e-9).reshape(-1, len(lam))
+    sampled = np.where(ok.all(axis=1), 1.0, lam[np.argmin(ok, axis=1) - 1])
+    # the superlevel set along a ray is an interval [0, exit]: sampling is within one step below
+    assert np.all(exact >= sampled - 1e-12)
+    assert np.all(exact - sampled <= lam[1] + 1e-12)

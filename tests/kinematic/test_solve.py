@@ -105,6 +105,9 @@ def test_bad_method():
         kpdyn.solve(kpdyn.Game(kpdyn.regular_polygon(4), 1, 0.8), method="fast")
 
 
-def test_pentagon_two_pursuers_certified_at_041():
-    """kpdyn's own number (waiting evader): a hub strategy at k = 0.41, checked."""
-    assert_certified(kpdyn.solve(kpdyn.Game(kpdyn.regular_polygon(5), 2, 0.41)))
+def test_pentagon_two_pursuers_bracket():
+    """Paper, section 5: two pursuers win on the pentagon just above sin(pi/10)."""
+    b = kpdyn.critical_speed(kpdyn.regular_polygon(5), 2, tol=1e-3)
+    assert b.low == pytest.approx(math.sin(math.pi / 10), abs=1e-12)
+    assert 0.3090 <= b.high <= 0.315
+    assert_certified(b.high_solution)
