@@ -3,12 +3,12 @@
 A formation against lanes `L` is `m` points, each blocking a *group* of lanes whose regions share
 a point. Finding one is a set cover. The search here is exact for the groups it considers:
 
-1. every feasible group of lanes is enumerated by depth-first search (feasibility is
-   downward closed, so an infeasible group is never extended), its best common point found by the
-   cone program of `conic.best_common_point`; pairs whose regions are too far apart to meet are
-   pruned first by a segment-distance bound;
-2. the cover with at most `m` groups that maximises the smallest group margin is found by
-   bisection over the distinct group margins and an exhaustive cover search at each threshold.
+1. a group's best common margin is, by Helly's theorem in the plane, the least margin of its
+   triples; each pair or triple is solved once (cone program of `conic.best_common_point`) and
+   memoised; pairs whose regions are too far apart to meet are pruned by a segment-distance bound;
+2. an optimal cover may be taken to be a partition (dropping a lane from a group never lowers its
+   margin); whether lanes split into at most `m` groups of margin >= tau is decided by an exact
+   backtracking search, and the largest such tau by bisection.
 
 No grid sampling is involved, so slivers near the critical speed are found.
 """
@@ -105,57 +105,57 @@ class GroupCache:
         items = sorted(group)
         return min(self.best(frozenset(t))[1] for t in itertools.combinations(items, 3))
 
-    def feasible_groups(self, members, limit: int = 20000) -> dict[frozenset, float]:
-        """Every group of `members` (global lane indices) with a common margin > tol.
+    def pair(self, a: int, b: int) -> float:
+        """Common margin of lanes `a`, `b` (-inf if their regions are far apart)."""
+        return self.best(frozenset((a, b)))[1] if self._near[a, b] else -np.inf
 
-        Depth-first; a group's margin is updated from its new triples only (Helly). At most
-        `limit` groups are enumerated.
-        """
-        members = sorted(members)
-        found: dict[frozenset, float] = {}
-
-        def grow(group: tuple, margin: float, start: int):
-            for pos in range(start, len(members)):
-                if len(found) >= limit:
-                    return
-                i = members[pos]
-                if not all(self._near[i, j] for j in group):
-                    continue
-                new = self.best(frozenset(group + (i,)))[1] if len(group) < 3 else min(
-                    [margin] + [self.best(frozenset((a, b, i)))[1] for a, b in itertools.combinations(group, 2)])
-                if new > self.tol:
-                    found[frozenset(group + (i,))] = new
-                    grow(group + (i,), new, pos + 1)
-
-        grow((), np.inf, 0)
-        return found
+    def triple(self, a: int, b: int, c: int) -> float:
+        """Common margin of three lanes."""
+        if not (self._near[a, b] and self._near[a, c] and self._near[b, c]):
+            return -np.inf
+        return self.best(frozenset((a, b, c)))[1]
 
 
-def _cover(lanes: list[int], groups: list[frozenset], m: int):
-    """Some <= m of `groups` covering `lanes` (exhaustive search), or None."""
-    order = sorted(groups, key=len, reverse=True)
+def _partition(members, m: int, tau: float, cache: GroupCache, budget: int):
+    """Lanes split into <= m groups, each with common margin >= tau; None if none (or budget hit)."""
+    groups: list[list[int]] = []
+    steps = [0]
 
-    def search(uncovered: frozenset, chosen: list):
-        if not uncovered:
-            return list(chosen)
-        if len(chosen) == m:
-            return None
-        first = min(uncovered)
-        for g in order:
-            if first in g:
-                found = search(uncovered - g, chosen + [g])
-                if found is not None:
-                    return found
-        return None
+    def fits(lane, group):
+        return (all(cache.pair(lane, a) >= tau for a in group)
+                and all(cache.triple(lane, a, b) >= tau for a, b in itertools.combinations(group, 2)))
 
-    return search(frozenset(lanes), [])
+    def place(i):
+        if i == len(members):
+            return True
+        steps[0] += 1
+        if steps[0] > budget:
+            return False
+        lane = members[i]
+        for g in groups:
+            if fits(lane, g):
+                g.append(lane)
+                if place(i + 1):
+                    return True
+                g.pop()
+        if len(groups) < m:
+            groups.append([lane])
+            if place(i + 1):
+                return True
+            groups.pop()
+        return False
+
+    return [frozenset(g) for g in groups] if place(0) else None
 
 
 def formation_for_lanes(game: Game, lanes, *, kind: str = "lanes", label: str = "",
-                        cache: GroupCache | None = None, tol: float = 1e-9) -> Formation | None:
+                        cache: GroupCache | None = None, tol: float = 1e-9, bisections: int = 24,
+                        budget: int = 100_000) -> Formation | None:
     """The formation against `lanes` with the largest margin, or None if none exists.
 
-    `tol` (relative to the layout's diameter) is the least margin that counts as blocking.
+    `tol` (relative to the layout's diameter) is the least margin that counts as blocking;
+    the margin is maximised to within `2**-bisections` of the largest lane margin. A partition
+    search that exceeds `budget` steps counts as failed, so the result is never optimistic.
     """
     cache = cache or GroupCache(game, tol=tol)
     lanes = tuple(lanes)
@@ -167,29 +167,19 @@ def formation_for_lanes(game: Game, lanes, *, kind: str = "lanes", label: str = 
         if margin <= cache.tol:
             return None
         return Formation(lanes, x[None, :].copy(), (lanes,), margin, kind, label)
-    feasible = cache.feasible_groups(members)
-    if not feasible:
-        return None
-    values = sorted(set(feasible.values()))
-    best = None
-    lo, hi = 0, len(values) - 1
-    while lo <= hi:  # largest threshold at which a cover exists
-        mid = (lo + hi) // 2
-        usable = [g for g, v in feasible.items() if v >= values[mid]]
-        maximal = [g for g in usable if not any(g < h for h in usable)]
-        cover = _cover(members, maximal, m)
-        if cover is None:
-            hi = mid - 1
-        else:
-            best, lo = cover, mid + 1
+    lo = cache.tol
+    best = _partition(members, m, lo, cache, budget)
     if best is None:
         return None
-    # shrink each chosen group to the lanes it must cover, in order, to maximise its margin
-    remaining, groups = set(members), []
-    for g in sorted(best, key=lambda g: feasible[g]):
-        mine = frozenset(g & remaining) or g
-        remaining -= mine
-        groups.append(mine)
+    hi = max(cache.best(frozenset([i]))[1] for i in members)
+    for _ in range(bisections):  # largest threshold at which a partition exists
+        mid = 0.5 * (lo + hi)
+        found = _partition(members, m, mid, cache, budget)
+        if found is None:
+            hi = mid
+        else:
+            best, lo = found, mid
+    groups = list(best)
     groups = [g for g in groups if g]
     margin = min(cache.best(g)[1] for g in groups)
     points = [cache.best(g)[0] for g in groups]

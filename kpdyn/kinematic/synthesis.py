@@ -65,7 +65,7 @@ def _permutations(m: int, limit: int = 6) -> np.ndarray:
 
 
 class _Synthesiser:
-    def __init__(self, game: Game, targets, *, tol: float, max_rounds: int, assignment):
+    def __init__(self, game: Game, targets, *, tol: float, max_rounds: int, assignment, fan_out: int):
         self.game, self.targets, self.max_rounds = game, targets, max_rounds
         self.assignment = assignment
         layout = game.layout
@@ -80,6 +80,7 @@ class _Synthesiser:
         self.by_anchor = [[] for _ in range(self.n)]
         self.born: list[int] = []  # round each node was made in
         self._distances: dict[tuple[int, int], float] = {}
+        self.fan_out = fan_out  # new nodes tried as starting points per (anchor, target, movers)
         # who moves in a line search: everybody, or one pursuer alone (the others hold still)
         eye = np.eye(self.m, dtype=bool)
         self.movers = [np.ones(self.m, dtype=bool)] + ([row for row in eye] if self.m > 1 else [])
@@ -131,15 +132,20 @@ class _Synthesiser:
         """Largest step along `d` answered by some node, per lane out of `s`, and that node.
 
         `pool` holds every node at the lanes' targets: positions `(N, m, 2)`, reach `(N,)`,
-        node ids, and the start of each lane's segment. Returns `(steps (L,), answers)`.
+        node ids, each lane's segment start, centroids `(N, 2)` and lane of each node.
+        Returns `(steps (L,), answers)`.
         """
-        z, reach, ids, starts = pool
+        z, reach, ids, starts, centroids, lane_of = pool
         L = len(self.lanes[s])
-        if not len(ids):
-            return np.full(L, -np.inf), [None] * L
-        zp = z[:, self.perms]  # (N, P, m, 2)
+        steps, answers = np.full(L, -np.inf), [None] * L
+        # a node can answer from y only if its centroid is within reach of y's centroid (the
+        # centroid moves by at most the longest single move): a cheap, exact pre-filter
+        near = np.flatnonzero(np.hypot(*(centroids - y.mean(axis=0)).T) <= reach)
+        if not len(near):
+            return steps, answers
+        zp = z[near][:, self.perms]  # (N, P, m, 2)
         e = y - zp
-        c = np.einsum("npjk,npjk->npj", e, e) - (reach * reach)[:, None, None]
+        c = np.einsum("npjk,npjk->npj", e, e) - (reach[near] * reach[near])[:, None, None]
         a = np.einsum("jk,jk->j", d, d)
         b = 2.0 * np.einsum("npjk,jk->npj", e, d)
         with np.errstate(invalid="ignore", divide="ignore"):
@@ -147,14 +153,13 @@ class _Synthesiser:
         root = np.where(a > 0, root, np.inf)
         root = np.where(c <= 0, root, -np.inf).min(axis=-1)  # (N, P)
         best_perm = root.argmax(axis=1)
-        value = root[np.arange(len(ids)), best_perm]
-        steps, answers = np.full(L, -np.inf), [None] * L
-        for li in range(L):
-            lo, hi = starts[li], starts[li + 1]
-            if hi > lo:
-                k = lo + int(np.argmax(value[lo:hi]))
-                steps[li] = value[k]
-                answers[li] = (int(ids[k]), self.perms[best_perm[k]])
+        value = root[np.arange(len(near)), best_perm]
+        lanes = lane_of[near]
+        for li in np.unique(lanes):
+            rows = np.flatnonzero(lanes == li)
+            k = rows[int(np.argmax(value[rows]))]
+            steps[li] = value[k]
+            answers[li] = (int(ids[near[k]]), self.perms[best_perm[k]])
         return steps, answers
 
     def line_search(self, s, y_id, w, movers, pools):
@@ -197,8 +202,9 @@ class _Synthesiser:
                 z += [self.nodes[i].positions for i in members]
                 reach += [self.reach[s][li]] * len(members)
                 starts.append(len(ids))
-            pools.append((np.array(z).reshape(len(ids), self.m, 2), np.array(reach), np.array(ids, dtype=int),
-                          starts))
+            z = np.array(z).reshape(len(ids), self.m, 2)
+            lane_of = np.repeat(np.arange(len(starts) - 1), np.diff(starts))
+            pools.append((z, np.array(reach), np.array(ids, dtype=int), starts, z.mean(axis=1), lane_of))
         return pools
 
     # -- rounds ------------------------------------------------------------------------------
@@ -238,7 +244,8 @@ class _Synthesiser:
         """Best new node at `s` towards target `w` moving pursuers `movers`; 1 if one was added."""
         old = best[s].get((w, g))
         others = [v[0] for (w2, g2), v in best[s].items() if w2 == w and g2 != g and self.born[v[0]] < rounds]
-        sources = [i for i in fresh + others if old is None or self._distance(i, w) < old[1]]
+        near = sorted(fresh, key=lambda i: self._distance(i, w))[:self.fan_out]
+        sources = [i for i in near + others if old is None or self._distance(i, w) < old[1]]
         if old is not None and self.born[old[0]] < rounds:
             sources.append(old[0])
         found = None
@@ -276,11 +283,12 @@ class _Synthesiser:
 
 
 def synthesise(game: Game, targets, labels=None, *, tol: float = 1e-9, max_rounds: int = 60,
-               assignment=bottleneck_transition) -> Synthesis:
+               assignment=bottleneck_transition, fan_out: int = 3) -> Synthesis:
     """Grow ranked nodes from the close-in `targets` (list of `(m, 2)`) towards all of them.
 
     `tol` (relative to the layout diameter) is the least blocking margin and the reach slack;
-    `assignment(starts, targets) -> (perm, cost)` pairs pursuers with target points.
+    `assignment(starts, targets) -> (perm, cost)` pairs pursuers with target points; `fan_out`
+    new nodes nearest to a target are tried as starting points towards it each round.
     """
     return _Synthesiser(game, [np.asarray(t, float) for t in targets], tol=tol, max_rounds=max_rounds,
-                        assignment=assignment).run(labels or [str(i) for i in range(len(targets))])
+                        assignment=assignment, fan_out=fan_out).run(labels or [str(i) for i in range(len(targets))])
