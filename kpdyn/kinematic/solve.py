@@ -16,7 +16,7 @@ from .formations import GroupCache
 from .paper import paper_catalog
 from .strategy import Strategy, export_strategy
 from .synthesis import synthesise
-from .transitions import bottleneck_transition, greedy_bottleneck, distance_matrix
+from .transitions import bottleneck_kernel, distance_matrix, greedy_bottleneck
 
 __all__ = ["Solution", "solve", "OUTCOMES", "METHODS"]
 
@@ -116,7 +116,7 @@ def solve(game: Game, *, method: str = "general", tol: float = 1e-9, max_rounds:
         catalog = formation_catalog(game, cache=cache)
         targets = [f.positions for f in catalog] + [centre(game)]
         labels = [f.label for f in catalog] + ["centre"]
-        assignment = bottleneck_transition
+        assignment = bottleneck_kernel
     else:
         catalog = paper_catalog(game, cache=cache)
         targets = [f.positions for f in catalog]

@@ -24,7 +24,7 @@ import numpy as np
 
 from ..game import Game
 from .regions import exit_steps, lane_set, margins, paired_margins
-from .transitions import bottleneck_transition
+from .transitions import bottleneck_kernel
 
 __all__ = ["SynthesisNode", "Synthesis", "synthesise"]
 
@@ -283,7 +283,7 @@ class _Synthesiser:
 
 
 def synthesise(game: Game, targets, labels=None, *, tol: float = 1e-9, max_rounds: int = 60,
-               assignment=bottleneck_transition, fan_out: int = 3) -> Synthesis:
+               assignment=bottleneck_kernel, fan_out: int = 3) -> Synthesis:
     """Grow ranked nodes from the close-in `targets` (list of `(m, 2)`) towards all of them.
 
     `tol` (relative to the layout diameter) is the least blocking margin and the reach slack;

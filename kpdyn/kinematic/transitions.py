@@ -20,6 +20,7 @@ __all__ = [
     "distance_matrix",
     "bottleneck_assignment",
     "bottleneck_transition",
+    "bottleneck_kernel",
     "greedy_assignment",
     "greedy_bottleneck",
 ]
@@ -107,6 +108,15 @@ def bottleneck_assignment(cost):
     perm = np.empty(m, dtype=np.intp)
     perm[rows] = cols
     return perm, float(c[np.arange(m), perm].max())
+
+
+def bottleneck_kernel(starts, targets):
+    """`bottleneck_transition` without input checks, for hot loops on valid (m, 2) arrays."""
+    diff = starts[:, None, :] - targets[None, :, :]
+    c = np.hypot(diff[..., 0], diff[..., 1])
+    if len(c) <= 5:
+        return _enumerated(c)
+    return bottleneck_assignment(c)
 
 
 def bottleneck_transition(starts, targets):

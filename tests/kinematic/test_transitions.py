@@ -161,3 +161,15 @@ def test_inf_handling():
 def test_validation_errors(call, match):
     with pytest.raises(ValueError, match=match):
         call()
+
+
+@settings(derandomize=True, max_examples=100, deadline=None)
+@given(st.integers(1, 7), st.integers(0, 10_000))
+def test_kernel_agrees_with_checked_transition(m, seed):
+    from kpdyn.kinematic.transitions import bottleneck_kernel
+
+    rng = np.random.default_rng(seed)
+    a, b = rng.uniform(-1, 1, (m, 2)), rng.uniform(-1, 1, (m, 2))
+    perm, value = bottleneck_kernel(a, b)
+    assert value == pytest.approx(bottleneck_transition(a, b)[1], abs=1e-15)
+    assert sorted(perm) == list(range(m))
