@@ -92,7 +92,7 @@ def _hub_roots(syn, hub_index):
     return hub, roots
 
 
-def solve(game: Game, *, method: str = "general", tol: float = 1e-9, max_rounds: int = 60) -> Solution:
+def solve(game: Game, *, method: str = "general", tol: float = 1e-9, max_rounds: int = 16) -> Solution:
     """Decide `game`: evader certificate first, else synthesise and check a pursuer strategy.
 
     `method="general"` grows the strategy from every single-anchor, cut and leaving-set formation

@@ -71,7 +71,7 @@ class _Synthesiser:
         layout = game.layout
         scale = layout.scale
         self.delta = tol * scale  # least margin that counts as blocking, and reach slack
-        self.min_step = 1e-7 * scale
+        self.min_step = 1e-4 * scale  # least progress a new node must make: stops Zeno ladders
         self.n, self.m = layout.n, game.pursuers
         self.lanes = [lane_set(game, layout.lanes_from(s)) for s in range(self.n)]
         self.reach = [game.pursuer_speed * ls.lengths / game.evader_speed - self.delta for ls in self.lanes]
@@ -282,7 +282,7 @@ class _Synthesiser:
         return int(full[0]) if len(full) else None
 
 
-def synthesise(game: Game, targets, labels=None, *, tol: float = 1e-9, max_rounds: int = 60,
+def synthesise(game: Game, targets, labels=None, *, tol: float = 1e-9, max_rounds: int = 16,
                assignment=bottleneck_kernel, fan_out: int = 3) -> Synthesis:
     """Grow ranked nodes from the close-in `targets` (list of `(m, 2)`) towards all of them.
 

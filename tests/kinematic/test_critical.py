@@ -15,7 +15,7 @@ def check_bracket(b, n, m):
     assert kpdyn.check_strategy(sol.game, sol.strategy).ok
 
 
-@pytest.mark.parametrize("n", [3, 4, 5])
+@pytest.mark.parametrize("n", range(3, 11))
 def test_one_pursuer_bracket_is_tight(n):
     b = kpdyn.critical_speed(kpdyn.regular_polygon(n), 1, tol=1e-3)
     check_bracket(b, n, 1)
@@ -23,12 +23,11 @@ def test_one_pursuer_bracket_is_tight(n):
     assert math.cos(math.pi / n) <= b.high <= math.cos(math.pi / n) + 0.005
 
 
-@pytest.mark.slow
-@pytest.mark.parametrize("n", range(6, 11))
-def test_one_pursuer_bracket_is_tight_large_n(n):
-    b = kpdyn.critical_speed(kpdyn.regular_polygon(n), 1, tol=1e-3)
-    check_bracket(b, n, 1)
-    assert math.cos(math.pi / n) <= b.high <= math.cos(math.pi / n) + 0.005
+@pytest.mark.parametrize("n, m", [(6, 2), (7, 2)])
+def test_brackets_close_on_the_corollary(n, m):
+    b = kpdyn.critical_speed(kpdyn.regular_polygon(n), m, tol=1e-3)
+    check_bracket(b, n, m)
+    assert b.high <= corollary_evader_bound(n, m) + 1e-3
 
 
 @pytest.mark.parametrize("seed", [0, 1, 2])
