@@ -47,3 +47,10 @@ def test_random_irregular_layouts_have_ordered_brackets(seed):
 def test_paper_method_is_certified_too():
     sol = kpdyn.solve(kpdyn.Game(kpdyn.regular_polygon(5), 4, 0.05), method="paper")
     assert sol.outcome == "pursuers" and kpdyn.check_strategy(sol.game, sol.strategy).ok
+
+
+@pytest.mark.slow
+def test_hexagon_three_pursuers_closes_on_the_corollary():
+    b = kpdyn.critical_speed(kpdyn.regular_polygon(6), 3, tol=1e-3)
+    check_bracket(b, 6, 3)
+    assert b.high <= corollary_evader_bound(6, 3) + 1e-3
