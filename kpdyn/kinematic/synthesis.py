@@ -6,12 +6,13 @@ lower rank at the same anchor (straight moves), and for every lane out of its an
 same pursuer blocks it at both ends of the move (held, by convexity) or a *response* node of lower
 rank at the lane's target lies within `v_p * T` of both ends (then of every point of the move).
 
-Candidate configurations are grown backwards from the formations: in round `r`, from each node
-`y` found so far the pursuers are moved along the straight line towards each *target*
-configuration `W` (the formations and a centre), as far as every lane stays held or answered by
-nodes of rank `< r`. That largest step `lambda*` has a closed form per lane (roots of a quadratic
-for responses, bisection on a concave margin for holds), so each step is exact. Round `r` adds at
-most one node per (anchor, target): the one closest to `W`. A target reached at every anchor is a
+Candidate configurations are grown backwards from the formations: in round `r`, from the few
+nodes nearest each *target* configuration `W` (the formations and a centre), the pursuers move
+along straight lines towards `W` (all of them, or one alone while the others hold still) as far as
+every lane stays held or answered by nodes of rank `< r`. That largest step `lambda*` is exact per
+lane (roots of a quadratic for responses, a ray leaving a convex region for holds). Round `r`
+adds at most one node per (anchor, target, movers): the one closest to `W`, if it gains at least
+`1e-4` of the layout's diameter. A target reached at every anchor is a
 *hub*: the pursuers walk there first, wherever they start.
 """
 
@@ -132,10 +133,10 @@ class _Synthesiser:
         """Largest step along `d` answered by some node, per lane out of `s`, and that node.
 
         `pool` holds every node at the lanes' targets: positions `(N, m, 2)`, reach `(N,)`,
-        node ids, each lane's segment start, centroids `(N, 2)` and lane of each node.
+        node ids, centroids `(N, 2)` and the lane each node answers.
         Returns `(steps (L,), answers)`.
         """
-        z, reach, ids, starts, centroids, lane_of = pool
+        z, reach, ids, centroids, lane_of = pool
         L = len(self.lanes[s])
         steps, answers = np.full(L, -np.inf), [None] * L
         # a node can answer from y only if its centroid is within reach of y's centroid (the
@@ -204,7 +205,7 @@ class _Synthesiser:
                 starts.append(len(ids))
             z = np.array(z).reshape(len(ids), self.m, 2)
             lane_of = np.repeat(np.arange(len(starts) - 1), np.diff(starts))
-            pools.append((z, np.array(reach), np.array(ids, dtype=int), starts, z.mean(axis=1), lane_of))
+            pools.append((z, np.array(reach), np.array(ids, dtype=int), z.mean(axis=1), lane_of))
         return pools
 
     # -- rounds ------------------------------------------------------------------------------
