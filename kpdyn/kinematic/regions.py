@@ -21,7 +21,7 @@ import numpy as np
 from ..game import Game
 from ..layout import Lane
 
-__all__ = ["LaneSet", "lane_set", "lane_margin", "margins", "paired_margins", "exit_steps", "blocked_lanes", "region_polygon"]
+__all__ = ["LaneSet", "lane_set", "lane_margin", "margins", "paired_margins", "LevelHull", "level_hull", "exit_steps", "blocked_lanes", "region_polygon"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -109,25 +109,57 @@ def region_polygon(game: Game, lane: Lane, *, inner: bool = True, segments: int 
     return pts[ConvexHull(pts).vertices]
 
 
-def exit_steps(lanes: LaneSet, index, starts, moves, level: float) -> np.ndarray:
-    """Largest `lam in [0, 1]` with `margin_{index[i]}(starts[i] + lam moves[i]) >= level`.
+@dataclass(frozen=True, eq=False)
+class LevelHull:
+    """The superlevel sets `{margin_l >= level}` of a lane set as hulls of two discs.
 
-    Closed form: the superlevel set is the convex hull of two discs (radii shrunk by `level`),
-    i.e. the two discs and the trapezoid between their outer tangents; the exit along a ray is
-    the largest exit from those three pieces. Assumes every start is in the set (else -inf
-    or a value from a piece the ray meets later). Vectorised over `i`.
+    Disc centres `a0, a1 (L, 2)`, radii `r0, r1 (L,)`; `planes` are four `(normal (L, 2),
+    offset (L,))` half-planes bounding the trapezoid between the discs; `trapezoid` marks lanes
+    where it exists (the small disc is not inside the big one).
     """
-    i = np.asarray(index, dtype=int)
-    q, v = np.asarray(starts, float), np.asarray(moves, float)
+
+    a0: np.ndarray
+    a1: np.ndarray
+    r0: np.ndarray
+    r1: np.ndarray
+    planes: tuple
+    trapezoid: np.ndarray
+
+
+def level_hull(lanes: LaneSet, level: float) -> LevelHull:
+    """The superlevel sets at `level` (distance units) of every lane of `lanes`."""
     k, r = lanes.speed_ratio, lanes.capture_radius
-    e, p, L = lanes.directions[i], lanes.starts[i], lanes.lengths[i]
+    e, p, L = lanes.directions, lanes.starts, lanes.lengths
     u0 = np.minimum(max(0.0, (level - r) / k), L)
     a0, a1 = p + u0[:, None] * e, p + L[:, None] * e
     r0, r1 = r + k * u0 - level, r + k * L - level
+    D = L - u0
+    with np.errstate(invalid="ignore", divide="ignore"):
+        sphi = np.where(D > 0, (r1 - r0) / D, 2.0)
+    cphi = np.sqrt(np.clip(1 - sphi * sphi, 0, None))
+    perp = np.column_stack([-e[:, 1], e[:, 0]])
+    planes = []
+    for sign in (1.0, -1.0):
+        n = -sphi[:, None] * e + sign * cphi[:, None] * perp
+        planes.append((n, np.einsum("ij,ij->i", n, a0) + r0))
+    planes.append((-e, -(np.einsum("ij,ij->i", e, a0) - r0 * sphi)))
+    planes.append((e, np.einsum("ij,ij->i", e, a1) - r1 * sphi))
+    return LevelHull(a0, a1, r0, r1, tuple(planes), sphi < 1.0)
+
+
+def exit_steps(hull: LevelHull, index, starts, moves) -> np.ndarray:
+    """Largest `lam in [0, 1]` with `starts[i] + lam moves[i]` in the superlevel set of lane `index[i]`.
+
+    Closed form: the set is the two discs and the trapezoid between their outer tangents; the
+    exit along a ray is the largest exit from those three pieces. Assumes every start is in the
+    set (else -inf or a value from a piece the ray meets later). Vectorised over `i`.
+    """
+    i = np.asarray(index, dtype=int)
+    q, v = np.asarray(starts, float), np.asarray(moves, float)
+    A = np.einsum("ij,ij->i", v, v)
 
     def disc_exit(c, rad):
         w = q - c
-        A = np.einsum("ij,ij->i", v, v)
         B = 2 * np.einsum("ij,ij->i", w, v)
         C = np.einsum("ij,ij->i", w, w) - rad * rad
         disc = B * B - 4 * A * C
@@ -136,22 +168,11 @@ def exit_steps(lanes: LaneSet, index, starts, moves, level: float) -> np.ndarray
         root = np.where(A > 0, root, np.where(C <= 0, np.inf, -np.inf))
         return np.where((disc >= 0) & (rad >= 0), root, -np.inf)
 
-    out = np.maximum(disc_exit(a0, r0), disc_exit(a1, r1))
-    D = L - u0
-    with np.errstate(invalid="ignore", divide="ignore"):
-        sphi = np.where(D > 0, (r1 - r0) / D, 2.0)
-    trap = sphi < 1.0
-    cphi = np.sqrt(np.clip(1 - sphi * sphi, 0, None))
-    perp = np.column_stack([-e[:, 1], e[:, 0]])
+    out = np.maximum(disc_exit(hull.a0[i], hull.r0[i]), disc_exit(hull.a1[i], hull.r1[i]))
     lo, hi = np.zeros(len(i)), np.full(len(i), np.inf)
-    inside = np.ones(len(i), dtype=bool)
-    planes = []
-    for sign in (1.0, -1.0):
-        n = -sphi[:, None] * e + sign * cphi[:, None] * perp
-        planes.append((n, np.einsum("ij,ij->i", n, a0) + r0))
-    planes.append((-e, -(np.einsum("ij,ij->i", e, a0) - r0 * sphi)))
-    planes.append((e, np.einsum("ij,ij->i", e, a1) - r1 * sphi))
-    for n, h in planes:
+    inside = hull.trapezoid[i].copy()
+    for n, h in hull.planes:
+        n, h = n[i], h[i]
         nv = np.einsum("ij,ij->i", n, v)
         slack = h - np.einsum("ij,ij->i", n, q)
         with np.errstate(invalid="ignore", divide="ignore"):
@@ -159,5 +180,5 @@ def exit_steps(lanes: LaneSet, index, starts, moves, level: float) -> np.ndarray
         hi = np.where(nv > 0, np.minimum(hi, t), hi)
         lo = np.where(nv < 0, np.maximum(lo, t), lo)
         inside &= (nv != 0) | (slack >= 0)
-    trap_exit = np.where(trap & inside & (lo <= hi), hi, -np.inf)
-    return np.clip(np.maximum(out, trap_exit), -np.inf, 1.0)
+    trap_exit = np.where(inside & (lo <= hi), hi, -np.inf)
+    return np.minimum(np.maximum(out, trap_exit), 1.0)

@@ -24,7 +24,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..game import Game
-from .regions import exit_steps, lane_set, margins, paired_margins
+from .regions import exit_steps, lane_set, level_hull, margins, paired_margins
 from .transitions import bottleneck_kernel
 
 __all__ = ["SynthesisNode", "Synthesis", "synthesise"]
@@ -76,6 +76,7 @@ class _Synthesiser:
         self.n, self.m = layout.n, game.pursuers
         self.lanes = [lane_set(game, layout.lanes_from(s)) for s in range(self.n)]
         self.reach = [game.pursuer_speed * ls.lengths / game.evader_speed - self.delta for ls in self.lanes]
+        self.hulls = [level_hull(ls, 2 * self.delta) for ls in self.lanes]  # 2x: rounding room
         self.perms = _permutations(self.m)
         self.nodes: list[SynthesisNode] = []
         self.by_anchor = [[] for _ in range(self.n)]
@@ -115,7 +116,7 @@ class _Synthesiser:
             lo = np.clip(floor[l], 0.0, 1.0)
             keep = paired_margins(ls, l, y[j] + lo[:, None] * d[j]) >= self.delta
             j, l, lo = j[keep], l[keep], lo[keep]
-            step = np.maximum(exit_steps(ls, l, y[j], d[j], 2 * self.delta), lo)  # 2x: rounding room
+            step = np.maximum(exit_steps(self.hulls[s], l, y[j], d[j]), lo)
             ok = paired_margins(ls, l, y[j] + step[:, None] * d[j]) >= self.delta
             bad = ~ok  # rounding at the boundary: fall back to bisection from the floor
             if bad.any():
@@ -156,11 +157,11 @@ class _Synthesiser:
         best_perm = root.argmax(axis=1)
         value = root[np.arange(len(near)), best_perm]
         lanes = lane_of[near]
-        for li in np.unique(lanes):
-            rows = np.flatnonzero(lanes == li)
-            k = rows[int(np.argmax(value[rows]))]
-            steps[li] = value[k]
-            answers[li] = (int(ids[near[k]]), self.perms[best_perm[k]])
+        order = np.lexsort((-value, lanes))  # by lane, best value first
+        first = order[np.r_[True, lanes[order][1:] != lanes[order][:-1]]]
+        steps[lanes[first]] = value[first]
+        for k in first:
+            answers[lanes[k]] = (int(ids[near[k]]), self.perms[best_perm[k]])
         return steps, answers
 
     def line_search(self, s, y_id, w, movers, pools):

@@ -62,7 +62,7 @@ def test_blocked_lanes_uses_margin():
 
 @pytest.mark.parametrize("k, r", [(0.3, 0.0), (0.8, 0.1), (1.3, 0.0), (0.05, 0.0)])
 def test_exit_steps_match_a_sampled_ray(k, r):
-    from kpdyn.kinematic.regions import exit_steps, paired_margins
+    from kpdyn.kinematic.regions import exit_steps, level_hull, paired_margins
 
     game = kpdyn.Game(kpdyn.regular_polygon(5), 1, k, capture_radius=r)
     ls = lane_set(game)
@@ -71,7 +71,7 @@ def test_exit_steps_match_a_sampled_ray(k, r):
     q, v = rng.uniform(-1.2, 1.2, (3000, 2)), rng.uniform(-1.5, 1.5, (3000, 2))
     inside = paired_margins(ls, idx, q) >= 1e-9
     idx, q, v = idx[inside], q[inside], v[inside]
-    exact = exit_steps(ls, idx, q, v, 1e-9)
+    exact = exit_steps(level_hull(ls, 1e-9), idx, q, v)
     lam = np.linspace(0, 1, 2001)
     pts = (q[:, None] + lam[None, :, None] * v[:, None]).reshape(-1, 2)
     ok = (paired_margins(ls, np.repeat(idx, len(lam)), pts) >= 1e-9).reshape(-1, len(lam))
