@@ -15,3 +15,9 @@ def test_reproduce_brackets_runs(capsys):
     load("01_reproduce_brackets").main(["--cases", "3:1,4:3", "--tol", "0.01"])
     out = capsys.readouterr().out.splitlines()
     assert len(out) == 3 and out[1].split()[:2] == ["3", "1"]
+
+
+def test_pentagon_strategy_example(capsys):
+    sol = load("02_pentagon_strategy").main(["--speed", "0.32"])
+    out = capsys.readouterr().out
+    assert sol.outcome == "pursuers" and "independent check: ok=True" in out
