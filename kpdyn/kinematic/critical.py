@@ -42,8 +42,8 @@ def critical_speed(layout: Layout, pursuers: int, *, tol: float = 1e-3, evader_s
     """Bracket the critical speed ratio of `layout` with `pursuers` pursuers.
 
     `low` is the evader certificate's bound. `high` is found by probing upwards from `low`
-    (steps doubling from `tol`) until a hub strategy is certified, then bisecting down to within
-    `tol` of the last uncertified probe. `progress(k, solution)` is called after each probe.
+    (at `low + tol`, then `low + 64 tol`, doubling) until a hub strategy is certified, then
+    bisecting down to within `tol` of the last uncertified probe. `progress(k, solution)` is called after each probe.
     """
     if not (isinstance(tol, (int, float)) and math.isfinite(tol) and tol > 0):
         raise InvalidInputError(f"tol must be finite and > 0, got {tol!r}")
@@ -61,6 +61,8 @@ def critical_speed(layout: Layout, pursuers: int, *, tol: float = 1e-3, evader_s
             progress(k, sol)
         return sol
 
+    # failing probes are the expensive ones: try just above `low` (often tight), then jump far
+    # (64 tol) and double, so that the bisection below starts from a short bracket
     failed, best, step = low, None, tol
     k = low + step
     while k <= k_max:
@@ -68,7 +70,7 @@ def critical_speed(layout: Layout, pursuers: int, *, tol: float = 1e-3, evader_s
         if sol.outcome == "pursuers":
             best = (k, sol)
             break
-        failed, step = k, 2 * step
+        failed, step = k, (64 * tol if step == tol else 2 * step)
         k = low + step
     if best is None:
         return SpeedBracket(low, math.inf, cert, None, tuple(probes),
