@@ -45,7 +45,7 @@ def best_common_point(lanes: LaneSet, index) -> tuple[np.ndarray, float]:
         i = index[0]
         x = lanes.ends[i].copy()
         return x, float(margins(lanes, x)[i])
-    k, r = lanes.speed_ratio, lanes.capture_radius
+    k = lanes.speed_ratio
     nv = 3 + g  # x, y, t, u_1..u_g
     rows, cols, vals, b = [], [], [], []
     row = 0
@@ -60,7 +60,7 @@ def best_common_point(lanes: LaneSet, index) -> tuple[np.ndarray, float]:
         rows += [row, row, row + 1, row + 1, row + 2, row + 2]
         cols += [3 + j, 2, 0, 3 + j, 1, 3 + j]
         vals += [-k, 1.0, -1.0, e[0], -1.0, e[1]]
-        b += [r, -p[0], -p[1]]
+        b += [float(lanes.radius(i)), -p[0], -p[1]]
         row += 3
     A = sp.csc_matrix((vals, (rows, cols)), shape=(row, nv))
     P = sp.csc_matrix((nv, nv))

@@ -38,12 +38,13 @@ class SpeedBracket:
 
 def critical_speed(layout: Layout, pursuers: int, *, tol: float = 1e-3, evader_speed: float = 1.0,
                    capture_radius: float = 0.0, method: str = "general", k_max: float = 2.0,
-                   progress=None, **solve_options) -> SpeedBracket:
+                   progress=None, solver=None, **solve_options) -> SpeedBracket:
     """Bracket the critical speed ratio of `layout` with `pursuers` pursuers.
 
     `low` is the evader certificate's bound. `high` is found by probing upwards from `low`
     (at `low + tol`, then `low + 64 tol`, doubling) until a hub strategy is certified, then
     bisecting down to within `tol` of the last uncertified probe. `progress(k, solution)` is called after each probe.
+    `solver(game, method=..., **solve_options)` (default the kinematic `solve`) decides each probe.
     """
     if not (isinstance(tol, (int, float)) and math.isfinite(tol) and tol > 0):
         raise InvalidInputError(f"tol must be finite and > 0, got {tol!r}")
@@ -55,7 +56,7 @@ def critical_speed(layout: Layout, pursuers: int, *, tol: float = 1e-3, evader_s
 
     def probe(k: float) -> Solution:
         t = time.perf_counter()
-        sol = solve(base.with_speed(k * evader_speed), method=method, **solve_options)
+        sol = (solver or solve)(base.with_speed(k * evader_speed), method=method, **solve_options)
         probes.append((k, sol.outcome, time.perf_counter() - t))
         if progress is not None:
             progress(k, sol)

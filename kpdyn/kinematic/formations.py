@@ -60,11 +60,15 @@ def _segment_distance(a0, a1, b0, b1) -> float:
 
 
 class GroupCache:
-    """Best common points of lane groups of one game, memoised by the set of global lane indices."""
+    """Best common points of lane groups of one game, memoised by the set of global lane indices.
 
-    def __init__(self, game: Game, *, tol: float = 1e-9):
+    `lanes` (default: the game's interception regions, every lane in layout order) may be any
+    other convex regions of the same lanes, such as the dynamic layer's inner regions.
+    """
+
+    def __init__(self, game: Game, *, tol: float = 1e-9, lanes: LaneSet | None = None):
         self.game = game
-        self.lanes = lane_set(game)
+        self.lanes = lane_set(game) if lanes is None else lanes
         self.index = {(lane.source, lane.target): i for i, lane in enumerate(game.layout.lanes)}
         self.tol = tol * game.layout.scale
         self._best: dict[frozenset, tuple[np.ndarray, float]] = {}
@@ -73,7 +77,7 @@ class GroupCache:
     @staticmethod
     def _compatibility(ls: LaneSet) -> np.ndarray:
         ends = ls.starts + ls.lengths[:, None] * ls.directions
-        reach = ls.capture_radius + ls.speed_ratio * ls.lengths
+        reach = ls.radius() + ls.speed_ratio * ls.lengths
         n = len(ls)
         near = np.zeros((n, n), dtype=bool)
         for i in range(n):

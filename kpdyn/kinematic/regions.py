@@ -26,7 +26,10 @@ __all__ = ["LaneSet", "lane_set", "lane_margin", "margins", "paired_margins", "L
 
 @dataclass(frozen=True, eq=False)
 class LaneSet:
-    """Lanes as arrays for vectorised geometry: `starts`, `ends`, unit `directions` `(L, 2)`, `lengths (L,)`."""
+    """Lanes as arrays for vectorised geometry: `starts`, `ends`, unit `directions` `(L, 2)`, `lengths (L,)`.
+
+    `capture_radius` is a number, or one radius per lane `(L,)` (the dynamic layer's inner regions).
+    """
 
     sources: np.ndarray
     targets: np.ndarray
@@ -39,6 +42,11 @@ class LaneSet:
 
     def __len__(self) -> int:
         return len(self.lengths)
+
+    def radius(self, index=slice(None)):
+        """Capture radius of lanes `index` (a number when it is shared)."""
+        r = self.capture_radius
+        return r[index] if np.ndim(r) else r
 
 
 def lane_set(game: Game, lanes=None) -> LaneSet:
@@ -59,7 +67,7 @@ def _kernel(lanes: LaneSet, index, x) -> np.ndarray:
     e = lanes.directions[index]
     along = x[..., 0] * e[:, 0] + x[..., 1] * e[:, 1]
     across = np.abs(x[..., 0] * e[:, 1] - x[..., 1] * e[:, 0])
-    k, r = lanes.speed_ratio, lanes.capture_radius
+    k, r = lanes.speed_ratio, lanes.radius(index)
     d = lanes.lengths[index]
     if k < 1.0:
         u = np.clip(along + across * (k / np.sqrt(1.0 - k * k)), 0.0, d)
@@ -128,9 +136,9 @@ class LevelHull:
 
 def level_hull(lanes: LaneSet, level: float) -> LevelHull:
     """The superlevel sets at `level` (distance units) of every lane of `lanes`."""
-    k, r = lanes.speed_ratio, lanes.capture_radius
+    k, r = lanes.speed_ratio, lanes.radius()
     e, p, L = lanes.directions, lanes.starts, lanes.lengths
-    u0 = np.minimum(max(0.0, (level - r) / k), L)
+    u0 = np.minimum(np.maximum(0.0, (level - r) / k), L)
     a0, a1 = p + u0[:, None] * e, p + L[:, None] * e
     r0, r1 = r + k * u0 - level, r + k * L - level
     D = L - u0

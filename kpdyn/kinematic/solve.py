@@ -18,7 +18,7 @@ from .strategy import Strategy, export_strategy
 from .synthesis import synthesise
 from .transitions import bottleneck_kernel, distance_matrix, greedy_bottleneck
 
-__all__ = ["Solution", "solve", "OUTCOMES", "METHODS"]
+__all__ = ["Solution", "solve", "solve_with", "OUTCOMES", "METHODS"]
 
 OUTCOMES = ("pursuers", "evader", "undecided")
 METHODS = ("general", "paper")
@@ -42,6 +42,7 @@ class Solution:
     message: str
     timings: dict = field(default_factory=dict)
     stats: dict = field(default_factory=dict)
+    limits: object = None  # kpdyn.dynamic.Limits for a dynamic verdict, None for the kinematic game
 
     @property
     def success(self) -> bool:
@@ -59,7 +60,8 @@ class Solution:
         """A few human-readable lines."""
         g = self.game
         lines = [f"layout {g.layout.name or '(points)'}: {g.layout.n} anchors, {g.pursuers} pursuer(s), "
-                 f"speed ratio k = {g.speed_ratio:.6g}, capture radius {g.capture_radius:g}",
+                 f"speed ratio k = {g.speed_ratio:.6g}, capture radius {g.capture_radius:g}"
+                 + (f", max acceleration {self.limits.max_acceleration:g}" if self.limits is not None else ""),
                  f"verdict: {self.outcome} ({self.method} method)", self.message]
         if self.strategy is not None:
             top = max((nd.rank for nd in self.strategy.nodes), default=0)
@@ -102,6 +104,17 @@ def solve(game: Game, *, method: str = "general", tol: float = 1e-9, max_rounds:
     """
     if not isinstance(game, Game):
         raise InvalidInputError(f"game must be a kpdyn.Game, got {type(game).__name__}")
+    return solve_with(game, method=method, tol=tol, max_rounds=max_rounds)
+
+
+def solve_with(game: Game, *, method: str, tol: float, max_rounds: int, lanes=None, model=None,
+               checker=check_strategy, limits=None) -> Solution:
+    """The pipeline of `solve` with another motion model (the dynamic layer uses it).
+
+    `lanes`: the convex regions formations are built in (default the game's); `model`: the
+    synthesis model (default kinematic); `checker(game, strategy) -> CheckReport` certifies the
+    result; `limits` is recorded on the solution.
+    """
     if method not in METHODS:
         raise InvalidInputError(f"method must be one of {METHODS}, got {method!r}")
     timings = {}
@@ -109,9 +122,9 @@ def solve(game: Game, *, method: str = "general", tol: float = 1e-9, max_rounds:
     cert = evader_certificate(game)
     timings["evader certificate"] = time.perf_counter() - t0
     if cert is not None:
-        return Solution(game, "evader", method, None, cert, None, cert.reason, timings)
+        return Solution(game, "evader", method, None, cert, None, cert.reason, timings, limits=limits)
     t0 = time.perf_counter()
-    cache = GroupCache(game, tol=tol)
+    cache = GroupCache(game, tol=tol, lanes=lanes)
     if method == "general":
         catalog = formation_catalog(game, cache=cache)
         targets = [f.positions for f in catalog] + [centre(game)]
@@ -124,13 +137,14 @@ def solve(game: Game, *, method: str = "general", tol: float = 1e-9, max_rounds:
         assignment = _greedy_assignment
     timings["formations"] = time.perf_counter() - t0
     t0 = time.perf_counter()
-    syn = synthesise(game, targets, labels, tol=tol, max_rounds=max_rounds, assignment=assignment)
+    syn = synthesise(game, targets, labels, tol=tol, max_rounds=max_rounds, assignment=assignment, model=model)
     timings["synthesis"] = time.perf_counter() - t0
     stats = {"formations": len(catalog), "rounds": syn.rounds, "synthesis nodes": len(syn.nodes),
              "line searches": syn.line_searches, "group solves": cache.solves}
     if not syn.nodes:
         return Solution(game, "undecided", method, None, None, None,
-                        "no single-anchor formation exists, and no evader certificate either", timings, stats)
+                        "no formation closes in at any anchor, and no evader certificate either", timings, stats,
+                        limits)
     if syn.hub is not None:
         hub, roots = _hub_roots(syn, syn.hub)
         strategy = export_strategy(syn, roots, hub)
@@ -140,11 +154,11 @@ def solve(game: Game, *, method: str = "general", tol: float = 1e-9, max_rounds:
         message = (f"no hub found in {syn.rounds} rounds; the strategy wins only from its own "
                    f"{len(strategy.nodes)} nodes")
     t0 = time.perf_counter()
-    report = check_strategy(game, strategy)
+    report = checker(game, strategy)
     timings["check"] = time.perf_counter() - t0
     if not report.ok:
         return Solution(game, "undecided", method, strategy, None, report,
                         f"the synthesised strategy failed its check ({len(report.violations)} violations): "
-                        f"{report.violations[0]}", timings, stats)
+                        f"{report.violations[0]}", timings, stats, limits)
     outcome = "pursuers" if strategy.hub is not None else "undecided"
-    return Solution(game, outcome, method, strategy, None, report, message, timings, stats)
+    return Solution(game, outcome, method, strategy, None, report, message, timings, stats, limits)

@@ -27,7 +27,32 @@ from ..game import Game
 from .regions import exit_steps, lane_set, level_hull, margins, paired_margins
 from .transitions import bottleneck_kernel
 
-__all__ = ["SynthesisNode", "Synthesis", "synthesise"]
+__all__ = ["SynthesisNode", "Synthesis", "synthesise", "KinematicModel"]
+
+
+class KinematicModel:
+    """What the synthesis needs to know about the pursuers' motion, for the kinematic game.
+
+    `lanes(s)`: convex regions of the lanes out of `s`, held by a pursuer whose move starts and
+    ends inside one; `reach(s)`: per lane, how far each pursuer may be from a response node
+    (distance units); `closes_in(s, x, delta)`: whether node `(s, x)` captures (rank 0).
+    """
+
+    def __init__(self, game: Game):
+        self.game = game
+        self._lanes = [lane_set(game, game.layout.lanes_from(s)) for s in range(game.layout.n)]
+
+    def lanes(self, s: int):
+        return self._lanes[s]
+
+    def reach(self, s: int) -> np.ndarray:
+        return self.game.pursuer_speed * self.lanes(s).lengths / self.game.evader_speed
+
+    def closes_in(self, s: int, x: np.ndarray, delta: float) -> bool:
+        """Captured already, or every lane blocked: the pursuers walk straight to the anchor."""
+        if np.min(np.hypot(*(x - self.game.layout.anchors[s]).T)) <= self.game.capture_radius:
+            return True
+        return bool(np.all(margins(self.lanes(s), x).max(axis=0) >= delta))
 
 
 @dataclass
@@ -66,16 +91,18 @@ def _permutations(m: int, limit: int = 6) -> np.ndarray:
 
 
 class _Synthesiser:
-    def __init__(self, game: Game, targets, *, tol: float, max_rounds: int, assignment, fan_out: int):
+    def __init__(self, game: Game, targets, *, tol: float, max_rounds: int, assignment, fan_out: int,
+                 model=None):
         self.game, self.targets, self.max_rounds = game, targets, max_rounds
+        self.model = model or KinematicModel(game)
         self.assignment = assignment
         layout = game.layout
         scale = layout.scale
         self.delta = tol * scale  # least margin that counts as blocking, and reach slack
         self.min_step = 1e-4 * scale  # least progress a new node must make: stops Zeno ladders
         self.n, self.m = layout.n, game.pursuers
-        self.lanes = [lane_set(game, layout.lanes_from(s)) for s in range(self.n)]
-        self.reach = [game.pursuer_speed * ls.lengths / game.evader_speed - self.delta for ls in self.lanes]
+        self.lanes = [self.model.lanes(s) for s in range(self.n)]
+        self.reach = [self.model.reach(s) - self.delta for s in range(self.n)]
         self.hulls = [level_hull(ls, 2 * self.delta) for ls in self.lanes]  # 2x: rounding room
         self.perms = _permutations(self.m)
         self.nodes: list[SynthesisNode] = []
@@ -90,9 +117,7 @@ class _Synthesiser:
 
     # -- nodes -------------------------------------------------------------------------------
     def closes_in(self, s: int, x: np.ndarray) -> bool:
-        if np.min(np.hypot(*(x - self.game.layout.anchors[s]).T)) <= self.game.capture_radius:
-            return True
-        return bool(np.all(margins(self.lanes[s], x).max(axis=0) >= self.delta))
+        return self.model.closes_in(s, x, self.delta)
 
     def add(self, node: SynthesisNode, born: int = 0) -> int:
         self.nodes.append(node)
@@ -285,12 +310,14 @@ class _Synthesiser:
 
 
 def synthesise(game: Game, targets, labels=None, *, tol: float = 1e-9, max_rounds: int = 16,
-               assignment=bottleneck_kernel, fan_out: int = 3) -> Synthesis:
+               assignment=bottleneck_kernel, fan_out: int = 3, model=None) -> Synthesis:
     """Grow ranked nodes from the close-in `targets` (list of `(m, 2)`) towards all of them.
 
     `tol` (relative to the layout diameter) is the least blocking margin and the reach slack;
     `assignment(starts, targets) -> (perm, cost)` pairs pursuers with target points; `fan_out`
-    new nodes nearest to a target are tried as starting points towards it each round.
+    new nodes nearest to a target are tried as starting points towards it each round; `model`
+    (default `KinematicModel(game)`) gives the regions, reaches and close-in test.
     """
     return _Synthesiser(game, [np.asarray(t, float) for t in targets], tol=tol, max_rounds=max_rounds,
-                        assignment=assignment, fan_out=fan_out).run(labels or [str(i) for i in range(len(targets))])
+                        assignment=assignment, fan_out=fan_out,
+                        model=model).run(labels or [str(i) for i in range(len(targets))])

@@ -1,0 +1,54 @@
+"""Acceleration (and optional jerk) bounds of double-integrator pursuers (MODEL.md section 3)."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from ..errors import InvalidInputError
+
+__all__ = ["Limits", "NORMS"]
+
+NORMS = ("euclidean", "box")
+
+
+def _bound(name: str, value) -> float:
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise InvalidInputError(f"{name} must be a number, got {value!r}") from None
+    if not math.isfinite(v) or v <= 0:
+        raise InvalidInputError(f"{name} must be finite and > 0, got {value!r}")
+    return v
+
+
+@dataclass(frozen=True)
+class Limits:
+    """Bounds of each pursuer: `|x''| <= max_acceleration` (distance / time^2), optionally
+    `|x'''| <= max_jerk` (distance / time^3) for Ruckig moves.
+
+    `norm="euclidean"` bounds the length of the vector (a person, a holonomic robot); `"box"`
+    bounds each axis separately, the model Ruckig solves exactly. The speed bound is the game's
+    `pursuer_speed`.
+    """
+
+    max_acceleration: float
+    max_jerk: float | None = None
+    norm: str = "euclidean"
+
+    def __post_init__(self):
+        object.__setattr__(self, "max_acceleration", _bound("max_acceleration", self.max_acceleration))
+        if self.max_jerk is not None:
+            object.__setattr__(self, "max_jerk", _bound("max_jerk", self.max_jerk))
+        if self.norm not in NORMS:
+            raise InvalidInputError(f"norm must be one of {NORMS}, got {self.norm!r}")
+
+    def braking_time(self, speed: float) -> float:
+        """Longest time to stop from `speed` (time units; without jerk: speed / a)."""
+        from .profiles import stopping_time
+
+        return stopping_time(speed, self)
+
+    def dimensionless(self, lane_length: float, evader_speed: float = 1.0) -> float:
+        """`a * L / v_e**2`: the acceleration in units of the evader's speed over lane length `L`."""
+        return self.max_acceleration * lane_length / evader_speed ** 2

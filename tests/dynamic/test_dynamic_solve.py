@@ -1,0 +1,104 @@
+import math
+
+import numpy as np
+import pytest
+
+import kpdyn
+from kpdyn.dynamic.checker import check_strategy as dynamic_check
+from kpdyn.dynamic.limits import Limits
+from kpdyn.dynamic.profiles import rest_to_rest_time, stopping_time
+from kpdyn.dynamic.solve import critical_speed, solve
+from kpdyn.dynamic.verify import verify
+from kpdyn.kinematic.checker import check_strategy as kinematic_check
+from kpdyn.kinematic.critical import critical_speed as kinematic_critical_speed
+from kpdyn.kinematic.solve import solve as kinematic_solve
+
+SQUARE = kpdyn.Game(kpdyn.regular_polygon(4), 1, 0.75, capture_radius=0.02)
+
+
+def test_square_high_acceleration_win_is_certified_twice():
+    sol = solve(SQUARE, Limits(1e4))
+    assert sol.outcome == "pursuers" and sol.check.ok and sol.limits.max_acceleration == 1e4
+    # a dynamic strategy is also a kinematic one: inner regions and reaches are smaller
+    assert kinematic_check(SQUARE, sol.strategy).ok
+
+
+def test_low_acceleration_is_not_a_pursuer_win():
+    assert solve(SQUARE, Limits(1.0)).outcome != "pursuers"
+
+
+def test_zero_capture_radius_is_undecided_with_the_reason():
+    game = kpdyn.Game(kpdyn.regular_polygon(4), 1, 0.75)
+    sol = solve(game, Limits(1e4))
+    assert sol.outcome == "undecided" and "capture radius" in sol.message
+    slow = kpdyn.Game(kpdyn.regular_polygon(4), 1, 0.5)  # below cos(pi/4): evader certificate
+    assert solve(slow, Limits(1e4)).outcome == "evader"
+
+
+def test_checker_is_monotone_in_acceleration_and_can_fail():
+    sol = solve(SQUARE, Limits(200.0))
+    assert sol.outcome == "pursuers"
+    for a in (400.0, 1e3, 1e5):  # more acceleration keeps every certificate valid
+        assert dynamic_check(SQUARE, Limits(a), sol.strategy).ok
+    report = dynamic_check(SQUARE, Limits(2.0), sol.strategy)
+    assert not report.ok and report.violations
+
+
+def test_square_dynamic_high_converges_to_kinematic():
+    tol = 1e-3
+    kin = kinematic_critical_speed(kpdyn.regular_polygon(4), 1, capture_radius=0.02, tol=tol)
+    dyn = critical_speed(kpdyn.regular_polygon(4), 1, Limits(1e4), capture_radius=0.02, tol=tol)
+    assert dyn.high_solution.check.ok
+    assert abs(dyn.high - kin.high) <= 0.005
+    slow = critical_speed(kpdyn.regular_polygon(4), 1, Limits(50.0), capture_radius=0.02, tol=tol)
+    assert slow.high >= kin.low
+
+
+def test_dynamic_solve_rejects_jerk_and_box():
+    with pytest.raises(ValueError, match="max_jerk"):
+        solve(SQUARE, Limits(10.0, max_jerk=5.0))
+    with pytest.raises(ValueError, match="norm"):
+        solve(SQUARE, Limits(10.0, norm="box"))
+    with pytest.raises(ValueError, match="limits"):
+        solve(SQUARE, 10.0)
+
+
+@pytest.fixture(scope="module")
+def pentagon_strategy():
+    game = kpdyn.Game(kpdyn.regular_polygon(5), 2, 0.35, capture_radius=0.02)
+    sol = kinematic_solve(game, tol=1e-3)  # 1e-3 of the diameter as kinematic slack
+    assert sol.outcome == "pursuers"
+    return game, sol.strategy
+
+
+def test_verify_passes_at_high_and_names_the_failure_at_low_acceleration(pentagon_strategy):
+    game, strategy = pentagon_strategy
+    high = verify(game, Limits(1e4), strategy)
+    assert high.ok and high.first_failure is None and high.edges and high.holds
+    low = verify(game, Limits(10.0), strategy)
+    assert not low.ok and "short by" in low.first_failure
+    worst = min(low.edges, key=lambda e: e.slack)
+    assert worst.slack < 0
+
+
+def test_verify_edge_times_match_a_hand_computation(pentagon_strategy):
+    game, strategy = pentagon_strategy
+    lim = Limits(7.0)
+    report = verify(game, lim, strategy)
+    v, nodes = game.pursuer_speed, strategy.nodes
+    for e in report.edges:
+        x = np.asarray(nodes[e.node].positions)
+        y = np.asarray(nodes[nodes[e.node].reposition].positions)
+        z = np.asarray(nodes[e.to].positions)
+        worst = 0.0
+        for j in range(game.pursuers):
+            d = math.dist(x[j], y[j])
+            peak = min(v, math.sqrt(7.0 * d))
+            far = max(math.dist(x[j], z[j]), math.dist(y[j], z[j]))
+            worst = max(worst, (peak / 7.0 if d > 0 else 0.0) + float(rest_to_rest_time(far, v, lim)))
+        assert e.dynamic_time == pytest.approx(worst, rel=1e-12)
+        assert e.slack == pytest.approx(e.pass_time - worst, abs=1e-12)
+        assert e.kinematic_time <= e.pass_time + 1e-12
+    jerk = verify(game, Limits(7.0, max_jerk=50.0), strategy)  # a jerk bound only slows moves
+    assert all(j.dynamic_time >= e.dynamic_time - 1e-12 for j, e in zip(jerk.edges, report.edges))
+    assert stopping_time(v, Limits(7.0, max_jerk=50.0)) > stopping_time(v, lim)
