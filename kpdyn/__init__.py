@@ -2,10 +2,11 @@
 
 from .errors import InvalidInputError, KpdynError
 from .game import Game
-from .kinematic import check_strategy, critical_speed, solve
+from .kinematic import check_strategy
 from .layout import Layout, regular_polygon
+from .verdicts import critical_speed, solve
 
-__version__ = "0.1.0"
+__version__ = "0.2.0"
 
 __all__ = ["Game", "Layout", "regular_polygon", "solve", "critical_speed", "check_strategy", "KpdynError",
            "InvalidInputError", "__version__"]

@@ -1,4 +1,4 @@
-"""The `kpdyn` command line: `kpdyn solve ...` and `kpdyn critical-speed ...`."""
+"""The `kpdyn` command line: `solve`, `critical-speed`, `verify` and `curve`."""
 
 from __future__ import annotations
 
@@ -6,7 +6,7 @@ import argparse
 import sys
 import time
 
-from .errors import KpdynError
+from .errors import InvalidInputError, KpdynError
 from .game import Game
 from .layout import parse_layout
 
@@ -28,33 +28,88 @@ def _parser() -> argparse.ArgumentParser:
     common.add_argument("--evader-speed", type=float, default=1.0, help="ball speed (default 1)")
     common.add_argument("--capture-radius", type=float, default=0.0, help="capture radius (default 0)")
     common.add_argument("--method", choices=["general", "paper"], default="general")
-    s = sub.add_parser("solve", parents=[common], help="verdict at one pursuer speed")
+    accel = _Parser(add_help=False)
+    accel.add_argument("--max-acceleration", type=float, default=None,
+                       help="acceleration bound of the pursuers (distance/time^2); omit for the kinematic game")
+    s = sub.add_parser("solve", parents=[common, accel], help="verdict at one pursuer speed")
     s.add_argument("--speed", type=float, required=True, help="pursuer speed")
-    c = sub.add_parser("critical-speed", parents=[common], help="bracket of the critical speed ratio")
+    c = sub.add_parser("critical-speed", parents=[common, accel], help="bracket of the critical speed ratio")
     c.add_argument("--tol", type=float, default=1e-3, help="bracket resolution (default 1e-3)")
+    v = sub.add_parser("verify", parents=[common], help="solve the kinematic game, then verify its strategy "
+                       "under an acceleration bound")
+    v.add_argument("--speed", type=float, required=True, help="pursuer speed")
+    v.add_argument("--max-acceleration", type=float, required=True, help="acceleration bound (distance/time^2)")
+    v.add_argument("--max-jerk", type=float, default=None, help="jerk bound for the moves (distance/time^3)")
+    v.add_argument("--slack", type=float, default=1e-3,
+                   help="kinematic margin of the strategy, relative to the layout diameter (default 1e-3)")
+    k = sub.add_parser("curve", parents=[common], help="dynamic critical speed over accelerations")
+    k.add_argument("--accelerations", required=True, help="comma-separated list, e.g. 10,30,100,1e3")
+    k.add_argument("--tol", type=float, default=1e-3, help="bracket resolution (default 1e-3)")
     return p
+
+
+def _progress(k, sol):
+    print(f"  probe k = {k:.6f}: {sol.outcome}", file=sys.stderr, flush=True)
+
+
+def _limits(args):
+    if getattr(args, "max_acceleration", None) is None:
+        return None
+    from .dynamic.limits import Limits
+
+    return Limits(args.max_acceleration, getattr(args, "max_jerk", None))
+
+
+def _accelerations(text: str) -> list[float]:
+    try:
+        return [float(x) for x in text.split(",") if x.strip()]
+    except ValueError:
+        raise InvalidInputError(f"--accelerations must be comma-separated numbers, got {text!r}") from None
 
 
 def main(argv=None) -> int:
     args = _parser().parse_args(argv)
     try:
         layout = parse_layout(args.layout)
+        limits = _limits(args)
         if args.command == "solve":
+            from .verdicts import solve
+
+            game = Game(layout, args.pursuers, args.speed, args.evader_speed, args.capture_radius)
+            print(solve(game, limits=limits, method=args.method).summary())
+            return 0
+        if args.command == "verify":
+            from .dynamic.verify import verify
             from .kinematic.solve import solve
 
             game = Game(layout, args.pursuers, args.speed, args.evader_speed, args.capture_radius)
-            print(solve(game, method=args.method).summary())
+            sol = solve(game, method=args.method, tol=args.slack)
+            print(sol.summary())
+            if sol.strategy is None or not sol.check.ok:
+                return 0
+            report = verify(game, limits, sol.strategy)
+            print(report.table())
+            print(f"holds: {sum(h.ok for h in report.holds)} of {len(report.holds)} pass")
+            print("every edge and hold passes" if report.ok else f"first failure: {report.first_failure}")
             return 0
-        from .kinematic.critical import critical_speed
-
         Game(layout, args.pursuers, 1.0, args.evader_speed, args.capture_radius)  # validate early
         start = time.perf_counter()
+        options = dict(tol=args.tol, evader_speed=args.evader_speed, capture_radius=args.capture_radius,
+                       method=args.method)
+        if args.command == "curve":
+            from .dynamic.curve import critical_speed_curve
 
-        def progress(k, sol):
-            print(f"  probe k = {k:.6f}: {sol.outcome}", file=sys.stderr, flush=True)
+            def report(a, b):
+                print(f"  a = {a:g}: [{b.low:.6f}, {b.high:.6f}]", file=sys.stderr, flush=True)
 
-        b = critical_speed(layout, args.pursuers, tol=args.tol, evader_speed=args.evader_speed,
-                           capture_radius=args.capture_radius, method=args.method, progress=progress)
+            curve = critical_speed_curve(layout, args.pursuers, _accelerations(args.accelerations),
+                                         progress=report, **options)
+            print(curve.table())
+            print(f"time: {time.perf_counter() - start:.2f} s")
+            return 0
+        from .verdicts import critical_speed
+
+        b = critical_speed(layout, args.pursuers, limits=limits, progress=_progress, **options)
         print(f"critical speed ratio k* in [{b.low:.6f}, {b.high:.6f}]")
         print(b.message)
         print(f"time: {time.perf_counter() - start:.2f} s, {len(b.probes)} solves")

@@ -53,3 +53,27 @@ def test_points_file_solves(tmp_path):
     f.write_text("# a square\n1 0\n0 1\n-1 0\n0 -1\n")
     res = run("solve", "--layout", str(f), "--pursuers", "3", "--speed", "0.05")
     assert res.returncode == 0 and "verdict: pursuers" in res.stdout
+
+
+def test_dynamic_solve_and_verify(capsys):
+    args = ["--layout", "regular:4", "--pursuers", "1", "--speed", "0.75", "--capture-radius", "0.02"]
+    assert main(["solve", *args, "--max-acceleration", "1e4"]) == 0
+    out = capsys.readouterr().out
+    assert "max acceleration 10000" in out and "verdict: pursuers" in out
+    assert main(["verify", *args, "--max-acceleration", "1e4"]) == 0
+    assert "every edge and hold passes" in capsys.readouterr().out
+    assert main(["verify", *args, "--max-acceleration", "2"]) == 0
+    assert "first failure:" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize("args, needle", [
+    (["solve", "--layout", "regular:4", "--pursuers", "1", "--speed", "1", "--max-acceleration", "-3"],
+     "max_acceleration"),
+    (["verify", "--layout", "regular:4", "--pursuers", "1", "--speed", "0.8", "--max-acceleration", "3",
+      "--max-jerk", "0"], "max_jerk"),
+    (["curve", "--layout", "regular:4", "--pursuers", "1", "--accelerations", "3,x"], "accelerations"),
+    (["curve", "--layout", "regular:4", "--pursuers", "1", "--accelerations", "3,-1"], "accelerations"),
+])
+def test_dynamic_bad_input_exits_2(args, needle):
+    res = run(*args)
+    assert res.returncode == 2 and needle in res.stderr and "Traceback" not in res.stderr

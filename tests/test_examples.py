@@ -21,3 +21,12 @@ def test_pentagon_strategy_example(capsys):
     sol = load("02_pentagon_strategy").main(["--speed", "0.32"])
     out = capsys.readouterr().out
     assert sol.outcome == "pursuers" and "independent check: ok=True" in out
+
+
+def test_dynamic_speed_curve_example(capsys, tmp_path):
+    out = tmp_path / "curve.png"
+    curve = load("03_dynamic_speed_curve").main(["--n", "4", "--m", "1", "--accelerations", "50,1e4",
+                                                  "--tol", "0.005", "--out", str(out)])
+    assert out.stat().st_size > 1000
+    assert curve.high[1] <= curve.high[0]  # never increases with acceleration
+    assert "kinematic" in capsys.readouterr().out

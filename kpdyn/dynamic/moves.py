@@ -42,7 +42,7 @@ def _array(name: str, values, m: int) -> np.ndarray:
         raise InvalidInputError(f"{name} must be an array of shape ({m}, 2), got {values!r}") from None
     if x.shape != (m, 2):
         raise InvalidInputError(f"{name} must have shape ({m}, 2) (one row per pursuer), got {x.shape}")
-    if not np.all(np.isfinite(x)):
+    if not np.isfinite(x).all():
         raise InvalidInputError(f"{name} must be finite, got {x.tolist()}")
     return x
 
@@ -57,7 +57,7 @@ def _validate(starts, targets, game, limits, start_velocities, duration):
     w = np.zeros((m, 2)) if start_velocities is None else _array("start_velocities", start_velocities, m)
     v = game.pursuer_speed
     top = np.abs(w).max(axis=1) if limits.norm == "box" else np.hypot(w[:, 0], w[:, 1])
-    if np.any(top > v * (1 + 1e-12)):
+    if (top > v * (1 + 1e-12)).any():
         raise InvalidInputError(f"start_velocities must not exceed pursuer_speed {v:g} ({limits.norm} norm), "
                                 f"got {float(top.max()):g}")
     if duration is not None:
@@ -82,6 +82,23 @@ class _Otg:
 
             cls._cache[dofs] = (Ruckig(dofs), InputParameter(dofs), RTrajectory)
         return cls._cache[dofs]
+
+    _straight = None
+
+    @classmethod
+    def straight_duration(cls, dist: float, v: float, a: float, j: float) -> float:
+        """Least rest-to-rest time along a line (1-DoF Ruckig with reused objects); inf on failure."""
+        if cls._straight is None:
+            from ruckig import InputParameter, Result, Ruckig, Trajectory as RTrajectory
+
+            inp = InputParameter(1)
+            inp.current_velocity, inp.current_acceleration = [0.0], [0.0]
+            inp.target_velocity, inp.target_acceleration = [0.0], [0.0]
+            cls._straight = (Ruckig(1), inp, RTrajectory(1), (Result.Working, Result.Finished))
+        otg, inp, tr, good = cls._straight
+        inp.current_position, inp.target_position = [0.0], [dist]
+        inp.max_velocity, inp.max_acceleration, inp.max_jerk = [v], [a], [j]
+        return float(tr.duration) if otg.calculate(inp, tr) in good else _INF
 
 
 def _ruckig(p0, v0, p1, vmax, amax, jmax, minimum=None, *, velocity_target=None):
@@ -270,6 +287,10 @@ def transition_time(starts, targets, game: Game, limits: Limits, *, start_veloci
     if separation is not None or keep_inside is not None:
         raise InvalidInputError("separation and keep_inside need method='collocation' (Ruckig plans each pursuer alone)")
     v, a, j = game.pursuer_speed, limits.max_acceleration, limits.max_jerk
+    if limits.norm == "euclidean" and not w.any():  # straight lines: 1-DoF, exact
+        jerk = _INF if j is None else j
+        d = np.hypot(x1[:, 0] - x0[:, 0], x1[:, 1] - x0[:, 1]).tolist()
+        return max(_Otg.straight_duration(di, v, a, jerk) if di > 0 else 0.0 for di in d)
     model = "inner" if bound == "upper" else "outer"
     worst = 0.0
     for i in range(game.pursuers):

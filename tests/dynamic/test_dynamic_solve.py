@@ -102,3 +102,26 @@ def test_verify_edge_times_match_a_hand_computation(pentagon_strategy):
     jerk = verify(game, Limits(7.0, max_jerk=50.0), strategy)  # a jerk bound only slows moves
     assert all(j.dynamic_time >= e.dynamic_time - 1e-12 for j, e in zip(jerk.edges, report.edges))
     assert stopping_time(v, Limits(7.0, max_jerk=50.0)) > stopping_time(v, lim)
+
+
+def test_top_level_dispatch():
+    assert kpdyn.solve(SQUARE).limits is None
+    sol = kpdyn.solve(SQUARE, limits=Limits(1e4))
+    assert sol.limits is not None and sol.outcome == "pursuers"
+    b = kpdyn.critical_speed(kpdyn.regular_polygon(4), 1, limits=Limits(1e4), capture_radius=0.02, tol=0.01)
+    assert b.high_solution.limits.max_acceleration == 1e4
+
+
+def test_curve_is_monotone_and_carries_only_rechecked_strategies():
+    from kpdyn.dynamic import critical_speed_curve
+
+    curve = critical_speed_curve(kpdyn.regular_polygon(4), 1, [1e4, 30.0, 60.0, 200.0], tol=0.005)
+    assert list(curve.accelerations) == [30.0, 60.0, 200.0, 1e4]
+    assert np.all(np.diff(curve.high) <= 0)
+    assert curve.high[0] > curve.high[-1] + 0.05  # at a = 30 the pursuers need a much higher speed
+    for a, hi, b, carried in zip(curve.accelerations, curve.high, curve.brackets, curve.carried):
+        assert hi <= b.high and (carried or hi == b.high)
+    assert curve.kinematic_high <= curve.kinematic.high
+    assert curve.dimensionless[0] == pytest.approx(30.0 * math.sqrt(2))
+    with pytest.raises(ValueError, match="accelerations"):
+        critical_speed_curve(kpdyn.regular_polygon(4), 1, [])

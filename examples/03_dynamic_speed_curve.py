@@ -1,0 +1,43 @@
+"""The dynamic critical speed k*(a) beside the kinematic one, with a plot.
+
+    python examples/03_dynamic_speed_curve.py [--n 5 --m 2] [--accelerations 10,20,50,100,1e3,1e4]
+        [--capture-radius 0.02] [--tol 1e-3] [--out k_star_curve.png]
+
+Accelerations are in the layout's units (circumradius 1, ball speed 1); the table also gives
+them as `a L / v_e^2`. A capture radius > 0 is needed for any dynamic pursuer win (see
+kpdyn/dynamic/model.py).
+"""
+
+import argparse
+import sys
+
+import kpdyn
+from kpdyn.dynamic import critical_speed_curve
+from kpdyn.plots import plot_speed_curve
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--n", type=int, default=5)
+    ap.add_argument("--m", type=int, default=2)
+    ap.add_argument("--accelerations", default="10,20,50,100,1e3,1e4")
+    ap.add_argument("--capture-radius", type=float, default=0.02)
+    ap.add_argument("--tol", type=float, default=1e-3)
+    ap.add_argument("--out", default="k_star_curve.png")
+    args = ap.parse_args(argv)
+    accelerations = [float(a) for a in args.accelerations.split(",")]
+    curve = critical_speed_curve(kpdyn.regular_polygon(args.n), args.m, accelerations, tol=args.tol,
+                                 capture_radius=args.capture_radius,
+                                 progress=lambda a, b: print(f"  a = {a:g}: [{b.low:.4f}, {b.high:.4f}]",
+                                                             file=sys.stderr, flush=True))
+    print(curve.table())
+    ax = plot_speed_curve(curve, label=f"n={args.n}, m={args.m}, r={args.capture_radius:g}")
+    ax.set_title(f"regular {args.n}-gon, {args.m} pursuer(s)")
+    ax.figure.tight_layout()
+    ax.figure.savefig(args.out, dpi=120)
+    print(f"plot: {args.out}")
+    return curve
+
+
+if __name__ == "__main__":
+    main()
