@@ -13,7 +13,7 @@ import sys
 
 import kpdyn
 from kpdyn.dynamic import critical_speed_curve
-from kpdyn.plots import plot_speed_curve
+from kpdyn.plotting import plot_speed_curve
 
 
 def main(argv=None):
@@ -31,10 +31,10 @@ def main(argv=None):
                                  progress=lambda a, b: print(f"  a = {a:g}: [{b.low:.4f}, {b.high:.4f}]",
                                                              file=sys.stderr, flush=True))
     print(curve.table())
-    ax = plot_speed_curve(curve, label=f"n={args.n}, m={args.m}, r={args.capture_radius:g}")
-    ax.set_title(f"regular {args.n}-gon, {args.m} pursuer(s)")
-    ax.figure.tight_layout()
-    ax.figure.savefig(args.out, dpi=120)
+    fig = plot_speed_curve(curve, label=f"n={args.n}, m={args.m}, r={args.capture_radius:g}")
+    fig.axes[0].set_title(f"regular {args.n}-gon, {args.m} pursuer(s)")
+    fig.tight_layout()
+    fig.savefig(args.out, dpi=120)
     print(f"plot: {args.out}")
     return curve
 

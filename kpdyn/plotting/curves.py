@@ -1,4 +1,5 @@
-"""Figures (matplotlib). Pure drawing: every function takes computed results and an optional axes."""
+"""Curves of critical speeds and win regions (matplotlib). Each function takes computed results and an
+optional `ax`, and returns the figure."""
 
 from __future__ import annotations
 
@@ -35,4 +36,4 @@ def plot_speed_curve(curve, ax=None, *, label: str = ""):
     ax.set_xlabel("acceleration a L / v_e^2 (L: shortest lane)")
     ax.set_ylabel("speed ratio k = v_p / v_e")
     ax.legend(fontsize=8)
-    return ax
+    return ax.figure
