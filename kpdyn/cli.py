@@ -1,4 +1,4 @@
-"""The `kpdyn` command line: `solve`, `critical-speed`, `verify` and `curve`."""
+"""The `kpdyn` command line: `solve`, `critical-speed`, `verify`, `curve`, `sweep` and `plot`."""
 
 from __future__ import annotations
 
@@ -45,7 +45,47 @@ def _parser() -> argparse.ArgumentParser:
     k = sub.add_parser("curve", parents=[common], help="dynamic critical speed over accelerations")
     k.add_argument("--accelerations", required=True, help="comma-separated list, e.g. 10,30,100,1e3")
     k.add_argument("--tol", type=float, default=1e-3, help="bracket resolution (default 1e-3)")
+    w = sub.add_parser("sweep", help="run a study file (TOML) and write its results (netCDF)")
+    w.add_argument("study", help="the study file")
+    w.add_argument("--scheduler", default=None, help="address of an existing dask.distributed scheduler")
+    w.add_argument("--workers", type=int, default=None, help="local processes (default: the machine's cores)")
+    w.add_argument("--resume", action="store_true", help="continue an interrupted sweep from its journal")
+    w.add_argument("--overwrite", action="store_true", help="discard an earlier sweep's journal")
+    w.add_argument("--quiet", action="store_true", help="no progress bar")
+    f = sub.add_parser("plot", help="win-region maps or k*(a) curves from a results file")
+    f.add_argument("results", help="a results file written by 'kpdyn sweep'")
+    f.add_argument("--out", required=True, help="output figure (.png, .pdf or .svg)")
+    f.add_argument("--kind", choices=["regions", "curves"], default="regions")
     return p
+
+
+def _study_command(args) -> int:
+    from pathlib import Path
+
+    from . import study
+
+    if args.command == "sweep":
+        if args.resume and args.overwrite:
+            raise InvalidInputError("--resume and --overwrite exclude each other")
+        spec = study.load(args.study)
+        start = time.perf_counter()
+        ds = study.run(spec, args.scheduler, workers=args.workers, resume=args.resume, overwrite=args.overwrite,
+                       progress=not args.quiet)
+        done = int((ds["outcome"] >= 0).sum())
+        print(f"{spec.name}: {done} verdict cells, {int(ds['k_high'].notnull().sum())} brackets -> {spec.output} "
+              f"({time.perf_counter() - start:.1f} s)")
+        return 0
+    out = Path(args.out)
+    if out.suffix.lower() not in (".png", ".pdf", ".svg"):
+        raise InvalidInputError(f"--out must end in .png, .pdf or .svg, got {args.out!r}")
+    from .plotting import plot_speed_curves, plot_win_regions
+
+    ds = study.open_results(args.results)
+    fig = (plot_win_regions if args.kind == "regions" else plot_speed_curves)(ds)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(out, dpi=130)
+    print(f"{args.kind}: {out}")
+    return 0
 
 
 def _progress(k, sol):
@@ -70,6 +110,8 @@ def _accelerations(text: str) -> list[float]:
 def main(argv=None) -> int:
     args = _parser().parse_args(argv)
     try:
+        if args.command in ("sweep", "plot"):
+            return _study_command(args)
         layout = parse_layout(args.layout)
         limits = _limits(args)
         if args.command == "solve":

@@ -8,6 +8,8 @@ kinematic game stays valid: bounded acceleration only weakens the pursuers.
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 from ..errors import InvalidInputError
 from ..game import Game
 from ..kinematic.critical import SpeedBracket
@@ -34,34 +36,65 @@ def _limits(limits) -> Limits:
     return limits
 
 
-def solve(game: Game, limits: Limits, *, method: str = "general", tol: float = 1e-9, max_rounds: int = 16) -> Solution:
-    """Decide `game` for pursuers bounded by `limits` (see `kpdyn.kinematic.solve` for the options).
+CRUISE_LADDER = (1.0, 0.9, 0.8, 0.7)
 
-    Needs `game.capture_radius > 0` to certify a pursuer win (see `model`); with `r = 0` the
-    answer is the evader certificate or undecided.
-    """
-    if not isinstance(game, Game):
-        raise InvalidInputError(f"game must be a kpdyn.Game, got {type(game).__name__}")
-    limits = _limits(limits)
-    if game.capture_radius <= 0 and evader_certificate(game) is None:
-        return Solution(game, "undecided", method, None, None, None,
-                        "capture radius 0: a pursuer that has to brake cannot reach the apex of a lane's region "
-                        "in time, so no close-in can be certified; give capture_radius > 0", limits=limits)
+
+def _solve_at(game: Game, limits: Limits, method: str, tol: float, max_rounds: int) -> Solution:
     model = DynamicModel(game, limits)
     lanes = inner_lanes(game, limits, delay=model.delay)
     return solve_with(game, method=method, tol=tol, max_rounds=max_rounds, lanes=lanes, model=model,
                       checker=lambda g, strategy: check_strategy(g, limits, strategy), limits=limits)
 
 
+def solve(game: Game, limits: Limits, *, method: str = "general", tol: float = 1e-9, max_rounds: int = 16,
+          cruise_ladder=CRUISE_LADDER) -> Solution:
+    """Decide `game` for pursuers bounded by `limits` (see `kpdyn.kinematic.solve` for the options).
+
+    Needs `game.capture_radius > 0` to certify a pursuer win (see `model`); with `r = 0` the
+    answer is the evader certificate or undecided.
+
+    The inner model's braking delay `v/a` grows with the speed the pursuers use, so a slower
+    *cruise speed* can win where full speed is not certified. If full speed is not certified,
+    the fractions of `cruise_ladder` of the pursuer speed are tried in turn. A strategy for cruise
+    speed `v' <= v` is valid for top speed `v`. It is checked in the game at `v'`, which is
+    `solution.stats["cruise speed"]`.
+    """
+    if not isinstance(game, Game):
+        raise InvalidInputError(f"game must be a kpdyn.Game, got {type(game).__name__}")
+    limits = _limits(limits)
+    ladder = tuple(float(f) for f in cruise_ladder)
+    if not ladder or any(not 0 < f <= 1 for f in ladder):
+        raise InvalidInputError(f"cruise_ladder must hold fractions in (0, 1], got {cruise_ladder!r}")
+    if game.capture_radius <= 0 and evader_certificate(game) is None:
+        return Solution(game, "undecided", method, None, None, None,
+                        "capture radius 0: a pursuer that has to brake cannot reach the apex of a lane's region "
+                        "in time, so no close-in can be certified; give capture_radius > 0", limits=limits)
+    first = None
+    for fraction in ladder:
+        cruise = game.with_speed(game.pursuer_speed * fraction)
+        sol = _solve_at(cruise, limits, method, tol, max_rounds)
+        first = first or sol
+        if sol.outcome == "evader" or (sol.outcome == "pursuers" and fraction == 1.0):
+            return replace(sol, game=game, stats={**sol.stats, "cruise speed": cruise.pursuer_speed})
+        if sol.outcome == "pursuers":
+            note = f"; the pursuers cruise at {cruise.pursuer_speed:.6g} (checked in that game)"
+            return replace(sol, game=game, message=sol.message + note,
+                           stats={**sol.stats, "cruise speed": cruise.pursuer_speed})
+    return replace(first, game=game)
+
+
 def critical_speed(layout: Layout, pursuers: int, limits: Limits, **options) -> SpeedBracket:
     """Bracket the critical speed ratio with pursuers bounded by `limits`.
 
-    Options as `kpdyn.kinematic.critical_speed` (`tol`, `capture_radius`, `method`, `progress`...).
+    Options as `kpdyn.kinematic.critical_speed` (`tol`, `capture_radius`, `method`, `progress`...),
+    plus `cruise_ladder` (see `solve`).
     The acceleration bound is in distance / time^2, the same units as the layout and speeds.
     """
     limits = _limits(limits)
 
-    def solver(game, **opts):
-        return solve(game, limits, **opts)
+    ladder = options.pop("cruise_ladder", CRUISE_LADDER)
+
+    def solver(game, **opts):  # the cruise ladder keeps the probes closer to monotone in k
+        return solve(game, limits, cruise_ladder=ladder, **opts)
 
     return _kinematic_critical_speed(layout, pursuers, solver=solver, **options)

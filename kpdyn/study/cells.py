@@ -1,0 +1,71 @@
+"""The work of a study: cells, batches, and evaluating a batch (pure computation, no I/O).
+
+A *verdict cell* `(layout, pursuers, speed, acceleration)` indices holds one `solve`; a
+*bracket cell* `(layout, pursuers, acceleration)` holds one `critical_speed`. Records are plain
+dicts so that they pickle cheaply and serialise to JSON.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+from .spec import Study
+
+__all__ = ["cells", "batches", "evaluate_batch", "OUTCOME_CODES"]
+
+OUTCOME_CODES = {"evader": 0, "undecided": 1, "pursuers": 2}
+
+
+def cells(study: Study) -> list[tuple]:
+    """Every cell key: `("verdict", l, m, s, a)` and, if asked for, `("bracket", l, m, a)`."""
+    nl, nm, ns, na = study.shape
+    out = [("verdict", l, m, s, a) for l in range(nl) for m in range(nm) for a in range(na) for s in range(ns)]
+    if study.critical_speed:
+        out += [("bracket", l, m, a) for l in range(nl) for m in range(nm) for a in range(na)]
+    return out
+
+
+def batches(study: Study, keys) -> list[list[tuple]]:
+    """Verdict cells in groups of `study.batch` (same layout and pursuers); each bracket alone."""
+    verdicts = [k for k in keys if k[0] == "verdict"]
+    out = [verdicts[i:i + study.batch] for i in range(0, len(verdicts), study.batch)]
+    out += [[k] for k in keys if k[0] == "bracket"]
+    return out
+
+
+def _limits(a: float):
+    if math.isinf(a):
+        return None
+    from ..dynamic.limits import Limits
+
+    return Limits(a)
+
+
+def _verdict(study: Study, key) -> dict:
+    from ..game import Game
+    from ..verdicts import solve
+
+    _, l, m, s, a = key
+    game = Game(study.layouts[l], study.pursuers[m], study.speeds[s] * study.evader_speed, study.evader_speed,
+                study.capture_radius)
+    t = time.perf_counter()
+    sol = solve(game, limits=_limits(study.accelerations[a]))
+    return {"key": list(key), "outcome": sol.outcome, "seconds": time.perf_counter() - t,
+            "message": sol.message[:200]}
+
+
+def _bracket(study: Study, key) -> dict:
+    from ..verdicts import critical_speed
+
+    _, l, m, a = key
+    t = time.perf_counter()
+    b = critical_speed(study.layouts[l], study.pursuers[m], limits=_limits(study.accelerations[a]), tol=study.tol,
+                       capture_radius=study.capture_radius, evader_speed=study.evader_speed)
+    return {"key": list(key), "low": b.low, "high": b.high, "seconds": time.perf_counter() - t,
+            "probes": len(b.probes)}
+
+
+def evaluate_batch(study: Study, batch) -> list[dict]:
+    """Records of every cell of `batch`, in order."""
+    return [(_verdict if key[0] == "verdict" else _bracket)(study, tuple(key)) for key in batch]

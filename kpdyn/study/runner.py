@@ -1,0 +1,132 @@
+"""Run a study: on a local process pool (default) or an existing Dask cluster, resumably."""
+
+from __future__ import annotations
+
+import os
+import sys
+import time
+
+from .cells import batches, cells, evaluate_batch
+from .results import Journal, journal_path, to_dataset, write_dataset
+from .spec import Study, StudyError
+
+__all__ = ["run", "Progress"]
+
+
+class Progress:
+    """A one-line progress bar on `stream`: done, remaining and ETA (redrawn at most 5 times a second)."""
+
+    def __init__(self, total: int, *, stream=None, enabled: bool = True, done: int = 0):
+        self.total, self.done, self.stream = total, done, stream or sys.stderr
+        self.enabled, self.start, self.last, self.first = enabled, time.monotonic(), 0.0, done
+        self.tty = hasattr(self.stream, "isatty") and self.stream.isatty()
+
+    def update(self, n: int = 1):
+        self.done += n
+        now = time.monotonic()
+        if not self.enabled or (now - self.last < (0.2 if self.tty else 10.0) and self.done < self.total):
+            return
+        self.last = now
+        rate = (self.done - self.first) / max(now - self.start, 1e-9)
+        left = self.total - self.done
+        eta = left / rate if rate > 0 else float("inf")
+        eta_text = f"{int(eta // 60)}m{int(eta % 60):02d}s" if eta < float("inf") else "?"
+        width = 30
+        fill = int(width * self.done / max(self.total, 1))
+        line = f"[{'#' * fill}{'.' * (width - fill)}] {self.done}/{self.total} cells, {left} left, ETA {eta_text}"
+        self.stream.write(("\r" + line) if self.tty else line + "\n")
+        if self.tty and self.done >= self.total:
+            self.stream.write("\n")
+        self.stream.flush()
+
+
+def _local_pool(workers: int):
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
+
+    return ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn"))
+
+
+def _run_local(study, todo, workers, on_done):
+    from concurrent.futures import FIRST_COMPLETED, wait
+
+    if workers == 1:
+        for batch in todo:
+            on_done(evaluate_batch(study, batch))
+        return
+    with _local_pool(workers) as pool:
+        pending = {pool.submit(evaluate_batch, study, batch) for batch in todo}
+        while pending:
+            finished, pending = wait(pending, return_when=FIRST_COMPLETED)
+            for future in finished:
+                on_done(future.result())
+
+
+def _run_dask(study, todo, client, on_done):
+    from distributed import as_completed
+
+    shared = client.scatter(study, broadcast=True)
+    futures = [client.submit(evaluate_batch, shared, batch, pure=False) for batch in todo]
+    for future in as_completed(futures):
+        on_done(future.result())
+        future.release()
+
+
+def _client(scheduler):
+    if scheduler is None or not isinstance(scheduler, str):
+        return scheduler
+    try:
+        from distributed import Client
+    except ImportError:
+        raise StudyError("--scheduler needs dask.distributed: pip install 'kpdyn[cluster]'") from None
+    try:
+        return Client(scheduler, timeout=30)
+    except (OSError, TimeoutError) as exc:
+        raise StudyError(f"cannot reach the Dask scheduler at {scheduler!r}: {exc}") from None
+
+
+def run(study: Study, client=None, *, workers: int | None = None, resume: bool = False, overwrite: bool = False,
+        progress: bool = True, stream=None):
+    """Evaluate every cell of `study` and write its results file; returns the `xarray.Dataset`.
+
+    `client`: a `distributed.Client` or a scheduler address (default: a local process pool of
+    `workers` processes, default the machine's cores). A journal next to the output records each
+    finished batch; `resume=True` continues it, `overwrite=True` starts again.
+    """
+    if not isinstance(study, Study):
+        raise StudyError(f"study must be a kpdyn.study.Study (see kpdyn.study.load), got {type(study).__name__}")
+    journal = Journal(journal_path(study), study.digest)
+    if journal.path.exists() and not (resume or overwrite):
+        raise StudyError(f"{journal.path} exists from an earlier sweep: pass --resume to continue it or "
+                         f"--overwrite to start again")
+    done = journal.read() if (resume and journal.path.exists()) else {}
+    if not done:
+        journal.start()
+    keys = [k for k in cells(study) if k not in done]
+    todo = sorted(batches(study, keys), key=lambda b: b[0][0] != "bracket")  # long brackets first
+    bar = Progress(len(done) + len(keys), stream=stream, enabled=progress, done=len(done))
+
+    def on_done(records):
+        journal.append(records)
+        for r in records:
+            done[tuple(r["key"])] = r
+        bar.update(len(records))
+
+    if todo:
+        if client is not None:
+            own = isinstance(client, str)
+            client = _client(client)
+            try:
+                _run_dask(study, todo, client, on_done)
+            finally:
+                if own:
+                    client.close()
+        else:
+            workers = workers or os.cpu_count() or 1
+            if not isinstance(workers, int) or workers < 1:
+                raise StudyError(f"workers must be an integer >= 1, got {workers!r}")
+            _run_local(study, todo, workers, on_done)
+    bar.update(0)
+    ds = to_dataset(study, done)
+    write_dataset(ds, study.output)
+    return ds

@@ -1,0 +1,105 @@
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import kpdyn
+from kpdyn.dynamic import Limits
+from kpdyn.study import load, open_results, run
+from kpdyn.study.results import journal_path
+
+STUDY = """\
+[study]
+name = "sweep-test"
+output = "{output}"
+capture_radius = 0.02
+tol = 0.01
+critical_speed = {critical}
+batch = 2
+
+[grid]
+pursuers = [1]
+speeds = {{start = 0.45, stop = 0.95, num = {speeds}}}
+accelerations = ["kinematic", 1e4]
+
+[[layouts]]
+regular = 4
+[[layouts]]
+regular = 3
+"""
+
+COMPARED = ("outcome", "message", "k_low", "k_high", "bracket_probes", "anchors")
+
+
+def write(tmp_path, name, *, critical="true", speeds=3):
+    f = tmp_path / f"{name}.toml"
+    f.write_text(STUDY.format(output=f"{name}.nc", critical=critical, speeds=speeds))
+    return load(f)
+
+
+def same(a, b):
+    for var in COMPARED:
+        x, y = a[var].values, b[var].values
+        assert np.array_equal(x, y, equal_nan=x.dtype.kind == "f"), var
+    for coord in ("layout", "pursuers", "speed", "acceleration"):
+        assert np.array_equal(a[coord].values, b[coord].values)
+
+
+def test_local_sweep_matches_direct_solves(tmp_path):
+    study = write(tmp_path, "local")
+    ds = run(study, workers=1, progress=False)
+    assert ds["outcome"].shape == (2, 1, 3, 2) and (ds["outcome"] >= 0).all()
+    for i, n in enumerate((4, 3)):
+        for s, k in enumerate(study.speeds):
+            game = kpdyn.Game(kpdyn.regular_polygon(n), 1, k, capture_radius=0.02)
+            kin = kpdyn.solve(game).outcome
+            dyn = kpdyn.solve(game, limits=Limits(1e4)).outcome
+            codes = {"evader": 0, "undecided": 1, "pursuers": 2}
+            assert ds["outcome"].values[i, 0, s, 1] == codes[kin]
+            assert ds["outcome"].values[i, 0, s, 0] == codes[dyn]
+    back = open_results(study.output)
+    same(ds, back)
+    assert back.attrs["kpdyn_version"] == kpdyn.__version__ and "sweep-test" in back.attrs["study_text"]
+    with pytest.raises(ValueError, match="--resume"):
+        run(study, workers=1, progress=False)  # an earlier journal is never silently discarded
+
+
+def test_dask_cluster_gives_the_same_dataset(tmp_path):
+    distributed = pytest.importorskip("distributed")
+    study = write(tmp_path, "viadask")
+    local = run(write(tmp_path, "reference"), workers=1, progress=False)
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
+                                  dashboard_address=None) as cluster:
+        from kpdyn.cli import main
+
+        assert main(["sweep", str(study.path), "--scheduler", cluster.scheduler_address, "--quiet"]) == 0
+    same(open_results(study.output), local)
+
+
+def test_killed_sweep_resumes_without_loss_or_duplicates(tmp_path):
+    study = write(tmp_path, "killed", critical="false", speeds=8)
+    reference = run(write(tmp_path, "whole", critical="false", speeds=8), workers=1, progress=False)
+    env = dict(os.environ, PYTHONPATH=str(Path(kpdyn.__file__).resolve().parents[1]))
+    proc = subprocess.Popen([sys.executable, "-m", "kpdyn.cli", "sweep", str(study.path), "--workers", "1",
+                             "--quiet"], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    journal = journal_path(study)
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline:  # wait until some, not all, cells are done
+        if journal.exists() and journal.read_text().count("\n") >= 4:
+            break
+        time.sleep(0.02)
+    os.kill(proc.pid, signal.SIGKILL)
+    proc.wait()
+    partial = journal.read_text().count('"key"')
+    assert 0 < partial < 32, "the kill must land mid-sweep"
+    assert not study.output.exists()
+    ds = run(study, workers=1, resume=True, progress=False)
+    same(ds, reference)
+    lines = [line for line in journal.read_text().splitlines() if '"key"' in line]
+    keys = [line.split('"key": ')[1].split("]")[0] for line in lines]
+    assert len(keys) == len(set(keys)) == 32  # every cell once: none lost, none recomputed
