@@ -60,6 +60,16 @@ def _acceleration_labels(acc):
     return ["kin." if np.isinf(a) else f"{a:g}" for a in acc]
 
 
+def _brackets(ds, i, j):
+    """`(low, high, source)` per acceleration: the bisected brackets where the sweep computed
+    them, else the ones read off the speed grid."""
+    high = ds["k_high"].isel(layout=i, pursuers=j).values
+    if np.isnan(high).all() and "k_high_grid" in ds:
+        return (ds["k_low_grid"].isel(layout=i, pursuers=j).values,
+                ds["k_high_grid"].isel(layout=i, pursuers=j).values, "speed grid")
+    return ds["k_low"].isel(layout=i, pursuers=j).values, high, "bisection"
+
+
 def plot_win_regions(ds, ax=None):
     """Win-region maps of a results dataset: speed ratio (y) x acceleration (x, kinematic at the
     right), one panel per (layout, pursuers), coloured by verdict, with the certified `k_high`."""
@@ -81,10 +91,9 @@ def plot_win_regions(ds, ax=None):
             a = axes[i, j]
             grid = ds["outcome"].isel(layout=i, pursuers=j).values  # (speed, acceleration)
             a.pcolormesh(x, ys, grid, cmap=cmap, norm=norm, edgecolors="white", linewidth=0.3)
-            if "k_high" in ds:
-                high = ds["k_high"].isel(layout=i, pursuers=j).values
-                ok = np.isfinite(high)
-                a.plot(np.arange(len(acc))[ok], high[ok], "k_", ms=12, mew=2, label="certified k_high")
+            high = _brackets(ds, i, j)[1]
+            ok = np.isfinite(high)
+            a.plot(np.arange(len(acc))[ok], high[ok], "k_", ms=12, mew=2, label="certified k_high")
             a.set_xticks(np.arange(len(acc)), _acceleration_labels(acc), rotation=60, fontsize=7)
             a.set_title(f"{layout}, m = {m}", fontsize=9)
             if j == 0:
@@ -106,9 +115,8 @@ def plot_speed_curves(ds, ax=None):
     for i, layout in enumerate(ds["layout"].values):
         for j, m in enumerate(ds["pursuers"].values):
             a = axes[i, j]
-            high = ds["k_high"].isel(layout=i, pursuers=j).values
-            low = ds["k_low"].isel(layout=i, pursuers=j).values
-            a.plot(acc[dyn], high[dyn], "o-", label="dynamic k_high")
+            low, high, source = _brackets(ds, i, j)
+            a.plot(acc[dyn], high[dyn], "o-", label=f"dynamic k_high ({source})")
             a.plot(acc[dyn], low[dyn], "v", color="C0", alpha=0.6, label="k_low")
             if (~dyn).any():
                 a.axhline(high[~dyn][0], color="k", ls="--", lw=1, label="kinematic k_high")

@@ -98,6 +98,11 @@ def to_dataset(study: Study, records: dict):
             _, l, m, a = key
             low[l, m, a], high[l, m, a] = r["low"], r["high"]
             b_seconds[l, m, a], probes[l, m, a] = r["seconds"], r["probes"]
+    # brackets read off the grid: every verdict is certified, so the least speed the pursuers win
+    # at bounds k* from above, the largest the evader wins at bounds it from below
+    speeds = np.asarray(study.speeds)[None, None, :, None]
+    grid_high = np.where(outcome == OUTCOME_CODES["pursuers"], speeds, np.inf).min(axis=2)
+    grid_low = np.where(outcome == OUTCOME_CODES["evader"], speeds, 0.0).max(axis=2)
     n_max = max(lay.n for lay in study.layouts)
     anchors = np.full((nl, n_max, 2), np.nan)
     for i, lay in enumerate(study.layouts):
@@ -115,6 +120,8 @@ def to_dataset(study: Study, records: dict):
             "k_high": (dims3, high, {"long_name": "critical speed ratio bracket, pursuers win from every start"}),
             "bracket_seconds": (dims3, b_seconds, {"units": "s"}),
             "bracket_probes": (dims3, probes),
+            "k_high_grid": (dims3, grid_high, {"long_name": "least grid speed ratio with a certified pursuer win"}),
+            "k_low_grid": (dims3, grid_low, {"long_name": "largest grid speed ratio with an evader certificate"}),
             "anchors": (("layout", "anchor", "xy"), anchors, {"units": "distance"}),
         },
         coords={"layout": [lay.name for lay in study.layouts], "pursuers": list(study.pursuers),

@@ -125,3 +125,15 @@ def test_curve_is_monotone_and_carries_only_rechecked_strategies():
     assert curve.dimensionless[0] == pytest.approx(30.0 * math.sqrt(2))
     with pytest.raises(ValueError, match="accelerations"):
         critical_speed_curve(kpdyn.regular_polygon(4), 1, [])
+
+
+@pytest.mark.slow
+def test_pentagon_curve_is_monotone_and_converges_to_kinematic():
+    """Issue 3: two pursuers on the pentagon, six accelerations; about 7 minutes."""
+    from kpdyn.dynamic import critical_speed_curve
+
+    curve = critical_speed_curve(kpdyn.regular_polygon(5), 2, [10.0, 20.0, 50.0, 100.0, 1e3, 1e4], tol=1e-3)
+    assert np.all(np.diff(curve.high) <= 0)
+    assert abs(curve.high[-1] - curve.kinematic_high) <= 0.005
+    assert abs(curve.brackets[-1].high - curve.kinematic.high) <= 0.005  # before any carrying, too
+    assert curve.kinematic_high >= curve.kinematic.low

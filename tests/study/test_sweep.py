@@ -62,6 +62,12 @@ def test_local_sweep_matches_direct_solves(tmp_path):
             codes = {"evader": 0, "undecided": 1, "pursuers": 2}
             assert ds["outcome"].values[i, 0, s, 1] == codes[kin]
             assert ds["outcome"].values[i, 0, s, 0] == codes[dyn]
+    # the grid bracket is the least winning grid speed, and no win lies below the evader's bound
+    for i in range(2):
+        for a in range(2):
+            wins = [k for s, k in enumerate(study.speeds) if ds["outcome"].values[i, 0, s, a] == 2]
+            assert ds["k_high_grid"].values[i, 0, a] == (min(wins) if wins else np.inf)
+            assert all(k >= ds["k_low"].values[i, 0, a] for k in wins)
     back = open_results(study.output)
     same(ds, back)
     assert back.attrs["kpdyn_version"] == kpdyn.__version__ and "sweep-test" in back.attrs["study_text"]
