@@ -69,3 +69,21 @@ def test_bad_input_names_the_field():
         plan_transition(X0, X1, GAME, lim, method="magic")
     with pytest.raises(ValueError, match="collocation"):
         plan_transition(X0, X1, GAME, lim, separation=0.1)
+
+
+def test_collocation_lies_between_the_box_models_from_a_moving_start():
+    """Euclidean collocation: never faster than the outer (unscaled box) time, a proven lower
+    bound; never slower than the inner Ruckig plan by more than the discretisation allowance
+    N/(N-1) (40 intervals) that bounds it for rest-to-rest moves (tests/dynamic/test_collocation.py)."""
+    rng = np.random.default_rng(1)
+    N = 40
+    for _ in range(12):
+        x0, x1 = rng.uniform(-1, 1, (2, 2)), rng.uniform(-1, 1, (2, 2))
+        w, lim = rng.uniform(-0.35, 0.35, (2, 2)), Limits(float(rng.uniform(0.5, 20.0)))
+        upper = transition_time(x0, x1, GAME, lim, start_velocities=w)
+        lower = transition_time(x0, x1, GAME, lim, start_velocities=w, bound="lower")
+        tr = plan_transition(x0, x1, GAME, lim, start_velocities=w, method="collocation")
+        assert tr.success, tr.message
+        assert lower - 1e-6 <= tr.duration <= upper * N / (N - 1) + 1e-6
+        assert transition_time(x0, x1, GAME, lim, start_velocities=w, method="collocation") == pytest.approx(
+            tr.duration, rel=1e-6)
