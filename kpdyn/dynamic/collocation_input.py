@@ -1,0 +1,100 @@
+"""Input checks of the collocation planner: every bad field is named before CasADi is touched."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..errors import InvalidInputError
+from ..game import Game
+from .limits import Limits
+from .trajectory import Trajectory
+
+def _points(name, value, m):
+    try:
+        a = np.array(value, dtype=float)
+    except (TypeError, ValueError):
+        raise InvalidInputError(f"{name} must be an ({m}, 2) array of numbers, got {value!r}") from None
+    if a.shape != (m, 2):
+        raise InvalidInputError(f"{name} must have shape ({m}, 2) for game.pursuers={m}, got {a.shape}")
+    if not np.all(np.isfinite(a)):
+        j = int(np.argwhere(~np.isfinite(a))[0][0])
+        raise InvalidInputError(f"{name}[{j}] is not finite: {a[j].tolist()}")
+    return a
+
+
+def _positive(name, value, allow_zero=False):
+    try:
+        x = float(value)
+    except (TypeError, ValueError):
+        raise InvalidInputError(f"{name} must be a number, got {value!r}") from None
+    if not math.isfinite(x) or x < 0 or (x == 0 and not allow_zero):
+        raise InvalidInputError(f"{name} must be finite and {'>=' if allow_zero else '>'} 0, got {value!r}")
+    return x
+
+
+def _cross(u, w):
+    return u[:, 0] * w[:, 1] - u[:, 1] * w[:, 0]
+
+
+def _polygon(name, value):
+    """Outward unit normals `(K, 2)` and offsets `(K,)` of a convex polygon: inside iff `n.x <= b`."""
+    try:
+        p = np.array(value, dtype=float)
+    except (TypeError, ValueError):
+        raise InvalidInputError(f"{name} must be a (K, 2) array of vertices, got {value!r}") from None
+    if p.ndim != 2 or p.shape[1] != 2 or p.shape[0] < 3:
+        raise InvalidInputError(f"{name} must be a (K, 2) array of K >= 3 vertices, got shape {p.shape}")
+    if not np.all(np.isfinite(p)):
+        raise InvalidInputError(f"{name} has a vertex that is not finite: {p.tolist()}")
+    scale = max(float(np.ptp(p, axis=0).max()), 1e-300)
+    area2 = _cross(p, np.roll(p, -1, axis=0)).sum()
+    if abs(area2) <= 1e-12 * scale * scale:
+        raise InvalidInputError(f"{name} has zero area: {p.tolist()}")
+    p = p if area2 > 0 else p[::-1]  # counter-clockwise
+    e = np.roll(p, -1, axis=0) - p
+    length = np.hypot(e[:, 0], e[:, 1])
+    if length.min() <= 1e-12 * scale:
+        raise InvalidInputError(f"{name} repeats vertex {p[int(np.argmin(length))].tolist()}")
+    e2 = np.roll(e, -1, axis=0)
+    turn = _cross(e, e2)
+    winding = np.arctan2(turn, np.einsum("ij,ij->i", e, e2)).sum() / (2 * math.pi)  # 1 if simple
+    if turn.min() < -1e-12 * scale * scale or abs(winding - 1) > 1e-6:
+        raise InvalidInputError(f"{name} is not a simple convex polygon: {p.tolist()}")
+    normals = np.column_stack([e[:, 1], -e[:, 0]]) / length[:, None]
+    return normals, np.einsum("ij,ij->i", normals, p)
+
+
+def _validate(starts, targets, game, limits, start_velocities, duration, separation, keep_inside,
+              intervals, warm_start, tolerance):
+    """Checked arrays `(x0, y, w, T, s, polygons, intervals)`; `tolerance`: slack on the start speed."""
+    if not isinstance(game, Game):
+        raise InvalidInputError(f"game must be a kpdyn.Game, got {type(game).__name__}")
+    if not isinstance(limits, Limits):
+        raise InvalidInputError(f"limits must be a kpdyn.dynamic.Limits, got {type(limits).__name__}")
+    m, v = game.pursuers, game.pursuer_speed
+    x0, y = _points("starts", starts, m), _points("targets", targets, m)
+    w = np.zeros((m, 2)) if start_velocities is None else _points("start_velocities", start_velocities, m)
+    speed = np.abs(w).max(axis=1) if limits.norm == "box" else np.hypot(w[:, 0], w[:, 1])
+    if speed.max() > v + tolerance:
+        j = int(np.argmax(speed))
+        raise InvalidInputError(f"start_velocities[{j}] = {w[j].tolist()} exceeds pursuer_speed {v!r}")
+    if isinstance(intervals, bool) or not isinstance(intervals, (int, np.integer)) or intervals < 2:
+        raise InvalidInputError(f"intervals must be an integer >= 2, got {intervals!r}")
+    T = None if duration is None else _positive("duration", duration)
+    s = None if separation is None else _positive("separation", separation, allow_zero=True)
+    polygons = [None] * m
+    if keep_inside is not None:
+        if isinstance(keep_inside, np.ndarray) or not hasattr(keep_inside, "__len__") or len(keep_inside) != m:
+            raise InvalidInputError(f"keep_inside must be a list of {m} polygons or None, got {keep_inside!r}")
+        polygons = [None if q is None else _polygon(f"keep_inside[{j}]", q) for j, q in enumerate(keep_inside)]
+    if warm_start is not None:
+        ok = isinstance(warm_start, Trajectory) and warm_start.positions.ndim == 3 and \
+            warm_start.positions.shape[1:] == (m, 2) and len(warm_start.times) >= 2 and \
+            math.isfinite(warm_start.duration) and warm_start.duration > 0 and \
+            np.all(np.isfinite(warm_start.positions)) and np.all(np.isfinite(warm_start.velocities))
+        if not ok:
+            raise InvalidInputError(f"warm_start must be a finite Trajectory of {m} pursuers with duration > 0, "
+                                    f"got {warm_start!r}")
+    return x0, y, w, T, s, polygons, int(intervals)
