@@ -7,18 +7,9 @@ from dataclasses import dataclass
 
 from .errors import InvalidInputError
 from .layout import Layout
+from .validation import positive
 
 __all__ = ["Game"]
-
-
-def _positive(name: str, value) -> float:
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise InvalidInputError(f"{name} must be a number, got {value!r}") from None
-    if not math.isfinite(v) or v <= 0:
-        raise InvalidInputError(f"{name} must be finite and > 0, got {value!r}")
-    return v
 
 
 @dataclass(frozen=True)
@@ -40,8 +31,8 @@ class Game:
             raise InvalidInputError(f"layout must be a kpdyn.Layout, got {type(self.layout).__name__}")
         if isinstance(self.pursuers, bool) or not isinstance(self.pursuers, int) or self.pursuers < 1:
             raise InvalidInputError(f"pursuers must be an integer >= 1, got {self.pursuers!r}")
-        object.__setattr__(self, "pursuer_speed", _positive("pursuer_speed", self.pursuer_speed))
-        object.__setattr__(self, "evader_speed", _positive("evader_speed", self.evader_speed))
+        object.__setattr__(self, "pursuer_speed", positive("pursuer_speed", self.pursuer_speed))
+        object.__setattr__(self, "evader_speed", positive("evader_speed", self.evader_speed))
         try:
             r = float(self.capture_radius)
         except (TypeError, ValueError):

@@ -8,31 +8,9 @@ import numpy as np
 
 from ..errors import InvalidInputError
 from ..game import Game
+from ..validation import positive, pursuer_points
 from .limits import Limits
 from .trajectory import Trajectory
-
-def _points(name, value, m):
-    try:
-        a = np.array(value, dtype=float)
-    except (TypeError, ValueError):
-        raise InvalidInputError(f"{name} must be an ({m}, 2) array of numbers, got {value!r}") from None
-    if a.shape != (m, 2):
-        raise InvalidInputError(f"{name} must have shape ({m}, 2) for game.pursuers={m}, got {a.shape}")
-    if not np.all(np.isfinite(a)):
-        j = int(np.argwhere(~np.isfinite(a))[0][0])
-        raise InvalidInputError(f"{name}[{j}] is not finite: {a[j].tolist()}")
-    return a
-
-
-def _positive(name, value, allow_zero=False):
-    try:
-        x = float(value)
-    except (TypeError, ValueError):
-        raise InvalidInputError(f"{name} must be a number, got {value!r}") from None
-    if not math.isfinite(x) or x < 0 or (x == 0 and not allow_zero):
-        raise InvalidInputError(f"{name} must be finite and {'>=' if allow_zero else '>'} 0, got {value!r}")
-    return x
-
 
 def _cross(u, w):
     return u[:, 0] * w[:, 1] - u[:, 1] * w[:, 0]
@@ -74,16 +52,16 @@ def _validate(starts, targets, game, limits, start_velocities, duration, separat
     if not isinstance(limits, Limits):
         raise InvalidInputError(f"limits must be a kpdyn.dynamic.Limits, got {type(limits).__name__}")
     m, v = game.pursuers, game.pursuer_speed
-    x0, y = _points("starts", starts, m), _points("targets", targets, m)
-    w = np.zeros((m, 2)) if start_velocities is None else _points("start_velocities", start_velocities, m)
+    x0, y = pursuer_points("starts", starts, m), pursuer_points("targets", targets, m)
+    w = np.zeros((m, 2)) if start_velocities is None else pursuer_points("start_velocities", start_velocities, m)
     speed = np.abs(w).max(axis=1) if limits.norm == "box" else np.hypot(w[:, 0], w[:, 1])
     if speed.max() > v + tolerance:
         j = int(np.argmax(speed))
         raise InvalidInputError(f"start_velocities[{j}] = {w[j].tolist()} exceeds pursuer_speed {v!r}")
     if isinstance(intervals, bool) or not isinstance(intervals, (int, np.integer)) or intervals < 2:
         raise InvalidInputError(f"intervals must be an integer >= 2, got {intervals!r}")
-    T = None if duration is None else _positive("duration", duration)
-    s = None if separation is None else _positive("separation", separation, allow_zero=True)
+    T = None if duration is None else positive("duration", duration)
+    s = None if separation is None else positive("separation", separation, allow_zero=True)
     polygons = [None] * m
     if keep_inside is not None:
         if isinstance(keep_inside, np.ndarray) or not hasattr(keep_inside, "__len__") or len(keep_inside) != m:

@@ -2,24 +2,14 @@
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 from ..errors import InvalidInputError
+from ..validation import positive
 
 __all__ = ["Limits", "NORMS"]
 
 NORMS = ("euclidean", "box")
-
-
-def _bound(name: str, value) -> float:
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise InvalidInputError(f"{name} must be a number, got {value!r}") from None
-    if not math.isfinite(v) or v <= 0:
-        raise InvalidInputError(f"{name} must be finite and > 0, got {value!r}")
-    return v
 
 
 @dataclass(frozen=True)
@@ -37,9 +27,9 @@ class Limits:
     norm: str = "euclidean"
 
     def __post_init__(self):
-        object.__setattr__(self, "max_acceleration", _bound("max_acceleration", self.max_acceleration))
+        object.__setattr__(self, "max_acceleration", positive("max_acceleration", self.max_acceleration))
         if self.max_jerk is not None:
-            object.__setattr__(self, "max_jerk", _bound("max_jerk", self.max_jerk))
+            object.__setattr__(self, "max_jerk", positive("max_jerk", self.max_jerk))
         if self.norm not in NORMS:
             raise InvalidInputError(f"norm must be one of {NORMS}, got {self.norm!r}")
 

@@ -25,6 +25,7 @@ import numpy as np
 
 from ..errors import InvalidInputError
 from ..game import Game
+from ..validation import positive, pursuer_points
 from .limits import Limits
 from .trajectory import Trajectory
 
@@ -35,38 +36,21 @@ CHECK_TOLERANCE = 1e-9  # relative slack on speed and acceleration bounds when r
 _INF = float("inf")
 
 
-def _array(name: str, values, m: int) -> np.ndarray:
-    try:
-        x = np.asarray(values, dtype=float)
-    except (TypeError, ValueError):
-        raise InvalidInputError(f"{name} must be an array of shape ({m}, 2), got {values!r}") from None
-    if x.shape != (m, 2):
-        raise InvalidInputError(f"{name} must have shape ({m}, 2) (one row per pursuer), got {x.shape}")
-    if not np.isfinite(x).all():
-        raise InvalidInputError(f"{name} must be finite, got {x.tolist()}")
-    return x
-
-
 def _validate(starts, targets, game, limits, start_velocities, duration):
     if not isinstance(game, Game):
         raise InvalidInputError(f"game must be a kpdyn.Game, got {type(game).__name__}")
     if not isinstance(limits, Limits):
         raise InvalidInputError(f"limits must be a kpdyn.dynamic.Limits, got {type(limits).__name__}")
     m = game.pursuers
-    x0, x1 = _array("starts", starts, m), _array("targets", targets, m)
-    w = np.zeros((m, 2)) if start_velocities is None else _array("start_velocities", start_velocities, m)
+    x0, x1 = pursuer_points("starts", starts, m), pursuer_points("targets", targets, m)
+    w = np.zeros((m, 2)) if start_velocities is None else pursuer_points("start_velocities", start_velocities, m)
     v = game.pursuer_speed
     top = np.abs(w).max(axis=1) if limits.norm == "box" else np.hypot(w[:, 0], w[:, 1])
     if (top > v * (1 + 1e-12)).any():
         raise InvalidInputError(f"start_velocities must not exceed pursuer_speed {v:g} ({limits.norm} norm), "
                                 f"got {float(top.max()):g}")
     if duration is not None:
-        try:
-            duration = float(duration)
-        except (TypeError, ValueError):
-            raise InvalidInputError(f"duration must be a number or None, got {duration!r}") from None
-        if not math.isfinite(duration) or duration <= 0:
-            raise InvalidInputError(f"duration must be finite and > 0, got {duration!r}")
+        duration = positive("duration", duration)
     return x0, x1, w, duration
 
 

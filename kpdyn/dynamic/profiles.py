@@ -14,11 +14,11 @@ profiles instead (a loop over the values; use them off the hot paths). Units: di
 
 from __future__ import annotations
 
-import math
 
 import numpy as np
 
 from ..errors import InvalidInputError
+from ..validation import positive
 from .limits import Limits
 
 __all__ = ["rest_to_rest_time", "rest_to_rest_distance", "reach_distance", "stopping_time",
@@ -26,13 +26,7 @@ __all__ = ["rest_to_rest_time", "rest_to_rest_distance", "reach_distance", "stop
 
 
 def _speed(speed) -> float:
-    try:
-        v = float(speed)
-    except (TypeError, ValueError):
-        raise InvalidInputError(f"speed must be a number, got {speed!r}") from None
-    if not math.isfinite(v) or v <= 0:
-        raise InvalidInputError(f"speed must be finite and > 0, got {speed!r}")
-    return v
+    return positive("speed", speed)
 
 
 def _nonnegative(name: str, values) -> np.ndarray:

@@ -15,7 +15,7 @@ import numpy as np
 
 from ..game import Game
 
-__all__ = ["CheckReport", "intercepts", "check_strategy"]
+__all__ = ["CheckReport", "intercepts", "check_nodes", "check_strategy"]
 
 
 @dataclass(frozen=True)
@@ -54,10 +54,12 @@ def intercepts(game: Game, source: int, target: int, point, slack: float) -> boo
     return min(a * t * t + b * t + c for t in candidates) <= 0.0
 
 
-def check_strategy(game: Game, strategy, *, tol: float = 1e-12) -> CheckReport:
-    """Re-verify every node and edge of `strategy` for `game`.
+def check_nodes(game: Game, strategy, *, closes_in, held, response, tol: float) -> CheckReport:
+    """The checks common to every motion model: shapes, ranks, anchors, labels and the hub.
 
-    `tol` (relative to the layout diameter) is the slack a blocking pursuer must have.
+    The model supplies `closes_in(s, x, slack) -> [problem, ...]` for a rank-0 node,
+    `held(s, t, x, y, slack) -> bool` for a lane through a reposition `x -> y`, and
+    `response(s, t, x, y, z) -> problem | None` for a response node `z` (`x, y, z` are `(m, 2)`).
     """
     n, m = game.layout.n, game.pursuers
     p = game.layout.anchors
@@ -72,15 +74,10 @@ def check_strategy(game: Game, strategy, *, tol: float = 1e-12) -> CheckReport:
             bad.append(f"{where}: positions must be finite ({m}, 2), got shape {x.shape}")
             continue
         s = node.anchor
-        out = [t for t in range(n) if t != s]
         if node.reposition is None:
             if node.rank != 0:
                 bad.append(f"{where}: no reposition but rank {node.rank} != 0")
-            captured = any(math.dist(x[j], p[s]) <= game.capture_radius for j in range(m))
-            if not captured:
-                for t in out:
-                    if not any(intercepts(game, s, t, x[j], slack) for j in range(m)):
-                        bad.append(f"{where}: closes in but lane {s}->{t} is not blocked")
+            bad += [f"{where}: {problem}" for problem in closes_in(s, x, slack)]
             continue
         edges += 1
         y_id = node.reposition
@@ -93,10 +90,8 @@ def check_strategy(game: Game, strategy, *, tol: float = 1e-12) -> CheckReport:
             bad.append(f"{where}: reposition to node {y_id} at another anchor {target.anchor}")
         if not target.rank < node.rank:
             bad.append(f"{where}: reposition to node {y_id} of rank {target.rank}, not lower")
-        for t in out:
-            held = any(intercepts(game, s, t, x[j], slack) and intercepts(game, s, t, y[j], slack)
-                       for j in range(m))
-            if held:
+        for t in (t for t in range(n) if t != s):
+            if held(s, t, x, y, slack):
                 continue
             z_id = node.responses.get(t)
             if z_id is None or not 0 <= z_id < len(nodes):
@@ -104,15 +99,13 @@ def check_strategy(game: Game, strategy, *, tol: float = 1e-12) -> CheckReport:
                 continue
             edges += 1
             z = nodes[z_id]
-            reach = game.pursuer_speed * game.pass_time(s, t)
             if z.anchor != t:
                 bad.append(f"{where}: response to {t} is node {z_id} at anchor {z.anchor}")
             if not z.rank < node.rank:
                 bad.append(f"{where}: response to {t} is node {z_id} of rank {z.rank}, not lower")
-            zp = np.asarray(z.positions, float)
-            longest = max(max(math.dist(x[j], zp[j]), math.dist(y[j], zp[j])) for j in range(m))
-            if longest > reach:
-                bad.append(f"{where}: response to {t} needs a move of {longest:.9g} > {reach:.9g}")
+            problem = response(s, t, x, y, np.asarray(z.positions, float))
+            if problem:
+                bad.append(f"{where}: response to {t} {problem}")
     if strategy.hub is not None:
         hub = np.asarray(strategy.hub, float)
         have = {node.anchor for node in nodes if np.array_equal(np.asarray(node.positions, float), hub)}
@@ -120,3 +113,27 @@ def check_strategy(game: Game, strategy, *, tol: float = 1e-12) -> CheckReport:
         if missing:
             bad.append(f"hub is not a node at anchors {missing}")
     return CheckReport(not bad, tuple(bad), len(nodes), edges)
+
+
+def check_strategy(game: Game, strategy, *, tol: float = 1e-12) -> CheckReport:
+    """Re-verify every node and edge of `strategy` for `game`.
+
+    `tol` (relative to the layout diameter) is the slack a blocking pursuer must have.
+    """
+    p, m = game.layout.anchors, game.pursuers
+
+    def closes_in(s, x, slack):
+        if any(math.dist(x[j], p[s]) <= game.capture_radius for j in range(m)):
+            return []
+        return [f"closes in but lane {s}->{t} is not blocked" for t in range(game.layout.n)
+                if t != s and not any(intercepts(game, s, t, x[j], slack) for j in range(m))]
+
+    def held(s, t, x, y, slack):
+        return any(intercepts(game, s, t, x[j], slack) and intercepts(game, s, t, y[j], slack) for j in range(m))
+
+    def response(s, t, x, y, z):
+        reach = game.pursuer_speed * game.pass_time(s, t)
+        longest = max(max(math.dist(x[j], z[j]), math.dist(y[j], z[j])) for j in range(m))
+        return f"needs a move of {longest:.9g} > {reach:.9g}" if longest > reach else None
+
+    return check_nodes(game, strategy, closes_in=closes_in, held=held, response=response, tol=tol)
