@@ -25,7 +25,7 @@ import numpy as np
 
 from ..game import Game
 from .regions import exit_steps, lane_set, level_hull, margins, paired_margins
-from .transitions import bottleneck_kernel
+from .transitions import bottleneck_kernel, bottleneck_values
 
 __all__ = ["SynthesisNode", "Synthesis", "synthesise", "KinematicModel"]
 
@@ -109,6 +109,8 @@ class _Synthesiser:
         self.by_anchor = [[] for _ in range(self.n)]
         self.born: list[int] = []  # round each node was made in
         self._distances: dict[tuple[int, int], float] = {}
+        self._rows: dict[int, np.ndarray] = {}
+        self._target_array = np.array(targets, dtype=float).reshape(len(targets), self.m, 2)
         self.fan_out = fan_out  # new nodes tried as starting points per (anchor, target, movers)
         # who moves in a line search: everybody, or one pursuer alone (the others hold still)
         eye = np.eye(self.m, dtype=bool)
@@ -295,6 +297,11 @@ class _Synthesiser:
 
     def _distance(self, i: int, w: int) -> float:
         """Bottleneck distance from node `i` to target `w` (distance units), memoised."""
+        if self.assignment is bottleneck_kernel:  # one vectorised row per node, to every target
+            row = self._rows.get(i)
+            if row is None:
+                row = self._rows[i] = bottleneck_values(self.nodes[i].positions, self._target_array)
+            return float(row[w])
         key = (i, w)
         if key not in self._distances:
             self._distances[key] = self._distance_of(self.nodes[i].positions, w)

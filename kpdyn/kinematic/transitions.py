@@ -20,7 +20,8 @@ __all__ = [
     "distance_matrix",
     "bottleneck_assignment",
     "bottleneck_transition",
-    "bottleneck_kernel",
+    "bottleneck_values",
+    "bottleneck_kernel", "bottleneck_values",
     "greedy_assignment",
     "greedy_bottleneck",
 ]
@@ -117,6 +118,24 @@ def bottleneck_kernel(starts, targets):
     if len(c) <= 5:
         return _enumerated(c)
     return bottleneck_assignment(c)
+
+
+def bottleneck_values(starts, targets):
+    """Bottleneck values from one configuration `starts (m, 2)` to many `targets (W, m, 2)`: `(W,)`.
+
+    Vectorised enumeration of permutations for `m <= 5` (the same value as `bottleneck_kernel`),
+    else one assignment per target.
+    """
+    m = len(starts)
+    if m > 5:
+        return np.array([bottleneck_kernel(starts, t)[1] for t in targets])
+    perms = _PERMS.get(m)
+    if perms is None:
+        perms = _PERMS[m] = np.array(list(itertools.permutations(range(m))), dtype=np.intp)
+    diff = starts[None, :, None, :] - targets[:, None, :, :]  # (W, m, m, 2)
+    c = np.hypot(diff[..., 0], diff[..., 1])
+    picked = c[:, np.arange(m), perms]  # (W, m!, m)
+    return picked.max(axis=2).min(axis=1)
 
 
 def bottleneck_transition(starts, targets):

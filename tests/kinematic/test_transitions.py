@@ -173,3 +173,14 @@ def test_kernel_agrees_with_checked_transition(m, seed):
     perm, value = bottleneck_kernel(a, b)
     assert value == pytest.approx(bottleneck_transition(a, b)[1], abs=1e-15)
     assert sorted(perm) == list(range(m))
+
+
+def test_vectorised_bottleneck_values_match_the_kernel():
+    from kpdyn.kinematic.transitions import bottleneck_kernel, bottleneck_values
+
+    rng = np.random.default_rng(5)
+    for m in (1, 2, 3, 5, 6):
+        x = rng.uniform(-1, 1, (m, 2))
+        targets = rng.uniform(-1, 1, (7, m, 2))
+        expected = [bottleneck_kernel(x, t)[1] for t in targets]
+        assert np.allclose(bottleneck_values(x, targets), expected, rtol=0, atol=1e-15)
