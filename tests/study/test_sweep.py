@@ -109,3 +109,17 @@ def test_killed_sweep_resumes_without_loss_or_duplicates(tmp_path):
     lines = [line for line in journal.read_text().splitlines() if '"key"' in line]
     keys = [line.split('"key": ')[1].split("]")[0] for line in lines]
     assert len(keys) == len(set(keys)) == 32  # every cell once: none lost, none recomputed
+
+
+def test_plot_command_writes_maps_and_curves(tmp_path):
+    from kpdyn.cli import main
+
+    study = write(tmp_path, "plotted", critical="false", speeds=3)
+    run(study, workers=1, progress=False)
+    for kind, name in (("regions", "maps.png"), ("curves", "curves.svg")):
+        out = tmp_path / name
+        assert main(["plot", str(study.output), "--out", str(out), "--kind", kind]) == 0
+        assert out.stat().st_size > 1000
+    res = subprocess.run([sys.executable, "-m", "kpdyn.cli", "plot", str(study.output), "--out", "x.gif"],
+                         capture_output=True, text=True)
+    assert res.returncode == 2 and "--out" in res.stderr and "Traceback" not in res.stderr
