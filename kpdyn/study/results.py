@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import datetime
 import json
-import math
 import os
 from pathlib import Path
 
@@ -161,6 +160,3 @@ def open_results(path):
         raise StudyError(f"{path} is not a kpdyn results file (no 'outcome' variable)")
     return out
 
-
-def is_kinematic(acceleration: float) -> bool:
-    return math.isinf(acceleration)
