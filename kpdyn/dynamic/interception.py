@@ -84,6 +84,19 @@ def _argmax_concave(c0, c1, alpha, beta, lo, hi):
     return np.clip(np.nan_to_num(tau, nan=hi, posinf=hi, neginf=lo), lo, hi)
 
 
+def _cell_bounds(g, alpha, beta, pid, lo, hi):
+    """Per cell `[lo, hi]` of point `pid`: the maximiser `tau` of chord minus distance, the
+    distance there, and that (upper-bound) value. `g` is convex, so it lies below its chord."""
+    g_lo, g_hi = g(lo, pid), g(hi, pid)
+    width = hi - lo
+    c1 = np.maximum(np.where(width > 0, (g_hi - g_lo) / np.where(width > 0, width, 1.0), 0.0), 0.0)
+    c0 = g_lo - c1 * lo
+    al, be = alpha[pid], beta[pid]
+    tau = _argmax_concave(c0, c1, al, be, lo, hi)
+    dist = np.hypot(*(al + be * tau[:, None]).T)
+    return tau, dist, c0 + c1 * tau - dist
+
+
 def maximise_reach(g, alpha, beta, lo, hi, tol: float, *, cells: int = 16, max_iter: int = 60):
     """Branch and bound for `max_{lo <= tau <= hi} g(tau, i) - |alpha_i + beta_i tau|` per point `i`.
 
@@ -102,15 +115,7 @@ def maximise_reach(g, alpha, beta, lo, hi, tol: float, *, cells: int = 16, max_i
     for _ in range(max_iter):
         if not len(pid):
             break
-        g_lo, g_hi = g(a_lo, pid), g(a_hi, pid)
-        width = a_hi - a_lo
-        c1 = np.where(width > 0, (g_hi - g_lo) / np.where(width > 0, width, 1.0), 0.0)
-        c1 = np.maximum(c1, 0.0)
-        c0 = g_lo - c1 * a_lo
-        al, be = alpha[pid], beta[pid]
-        tau = _argmax_concave(c0, c1, al, be, a_lo, a_hi)
-        dist = np.hypot(*(al + be * tau[:, None]).T)
-        cell_upper = c0 + c1 * tau - dist
+        tau, dist, cell_upper = _cell_bounds(g, alpha, beta, pid, a_lo, a_hi)
         np.maximum.at(lower, pid, g(tau, pid) - dist)
         keep = cell_upper > lower[pid] + tol
         gone = ~keep
@@ -120,12 +125,7 @@ def maximise_reach(g, alpha, beta, lo, hi, tol: float, *, cells: int = 16, max_i
         pid = np.concatenate([pid, pid])
         a_lo, a_hi = np.concatenate([a_lo, mid]), np.concatenate([mid, a_hi])
     if len(pid):  # out of iterations: the remaining cells bound the maximum from above
-        g_lo, g_hi = g(a_lo, pid), g(a_hi, pid)
-        width = a_hi - a_lo
-        c1 = np.maximum(np.where(width > 0, (g_hi - g_lo) / np.where(width > 0, width, 1.0), 0.0), 0.0)
-        c0 = g_lo - c1 * a_lo
-        tau = _argmax_concave(c0, c1, alpha[pid], beta[pid], a_lo, a_hi)
-        np.maximum.at(upper, pid, c0 + c1 * tau - np.hypot(*(alpha[pid] + beta[pid] * tau[:, None]).T))
+        np.maximum.at(upper, pid, _cell_bounds(g, alpha, beta, pid, a_lo, a_hi)[2])
     return lower, np.maximum(upper, lower)
 
 

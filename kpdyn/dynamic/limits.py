@@ -32,13 +32,3 @@ class Limits:
             object.__setattr__(self, "max_jerk", positive("max_jerk", self.max_jerk))
         if self.norm not in NORMS:
             raise InvalidInputError(f"norm must be one of {NORMS}, got {self.norm!r}")
-
-    def braking_time(self, speed: float) -> float:
-        """Longest time to stop from `speed` (time units; without jerk: speed / a)."""
-        from .profiles import stopping_time
-
-        return stopping_time(speed, self)
-
-    def dimensionless(self, lane_length: float, evader_speed: float = 1.0) -> float:
-        """`a * L / v_e**2`: the acceleration in units of the evader's speed over lane length `L`."""
-        return self.max_acceleration * lane_length / evader_speed ** 2
