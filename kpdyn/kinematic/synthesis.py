@@ -25,7 +25,7 @@ import numpy as np
 
 from ..game import Game
 from .regions import exit_steps, lane_set, level_hull, margins, paired_margins
-from .transitions import bottleneck_kernel, bottleneck_values
+from .transitions import bottleneck_batch, bottleneck_kernel, bottleneck_values
 
 __all__ = ["SynthesisNode", "Synthesis", "synthesise", "KinematicModel"]
 
@@ -108,8 +108,8 @@ class _Synthesiser:
         self.nodes: list[SynthesisNode] = []
         self.by_anchor = [[] for _ in range(self.n)]
         self.born: list[int] = []  # round each node was made in
-        self._distances: dict[tuple[int, int], float] = {}
         self._rows: dict[int, np.ndarray] = {}
+        self._answer_memo: dict[int, tuple] = {}  # node id -> answerers in a pool prefix
         self._target_array = np.array(targets, dtype=float).reshape(len(targets), self.m, 2)
         self.fan_out = fan_out  # new nodes tried as starting points per (anchor, target, movers)
         # who moves in a line search: everybody, or one pursuer alone (the others hold still)
@@ -127,120 +127,167 @@ class _Synthesiser:
         self.by_anchor[node.anchor].append(len(self.nodes) - 1)
         return len(self.nodes) - 1
 
-    # -- one exact line search ---------------------------------------------------------------
+    # -- exact line searches, a batch at a time ------------------------------------------------
     def _hold_steps(self, s, y, d, floor):
-        """Largest step along `d` keeping each pursuer's margin >= delta, per (pursuer, lane).
+        """Largest step along `d` keeping each pursuer's margin >= delta: `(B, m, L)`.
 
-        Only steps above `floor[l]` (what responses already give) are resolved exactly; below it
-        the value is a valid lower bound.
+        `y, d (B, m, 2)`: starts and moves of a batch of line searches from anchor `s`. Only steps
+        above `floor[b, l]` (what responses already give) are resolved exactly; below it the value
+        is a valid lower bound.
         """
         ls = self.lanes[s]
-        m0 = margins(ls, y) >= self.delta  # (m, L)
+        m0 = margins(ls, y) >= self.delta  # (B, m, L)
         m1 = margins(ls, y + d) >= self.delta
         lam = np.where(m0, np.where(m1, 1.0, 0.0), -np.inf)
-        j, l = np.nonzero(m0 & ~m1)
-        if len(j):
-            lo = np.clip(floor[l], 0.0, 1.0)
-            keep = paired_margins(ls, l, y[j] + lo[:, None] * d[j]) >= self.delta
-            j, l, lo = j[keep], l[keep], lo[keep]
-            step = np.maximum(exit_steps(self.hulls[s], l, y[j], d[j]), lo)
-            ok = paired_margins(ls, l, y[j] + step[:, None] * d[j]) >= self.delta
-            bad = ~ok  # rounding at the boundary: fall back to bisection from the floor
-            if bad.any():
+        b, j, l = np.nonzero(m0 & ~m1)
+        if len(b):
+            q, v = y[b, j], d[b, j]
+            lo = np.clip(floor[b, l], 0.0, 1.0)
+            keep = paired_margins(ls, l, q + lo[:, None] * v) >= self.delta
+            b, j, l, lo, q, v = b[keep], j[keep], l[keep], lo[keep], q[keep], v[keep]
+            step = np.maximum(exit_steps(self.hulls[s], l, q, v), lo)
+            bad = paired_margins(ls, l, q + step[:, None] * v) < self.delta
+            if bad.any():  # rounding at the boundary: bisect from the floor (margin is concave)
                 b_lo, b_hi = lo[bad], np.ones(int(bad.sum()))
-                for _ in range(40):  # margin is concave along the line: [0, root]
+                for _ in range(40):
                     mid = 0.5 * (b_lo + b_hi)
-                    good = paired_margins(ls, l[bad], y[j[bad]] + mid[:, None] * d[j[bad]]) >= self.delta
+                    good = paired_margins(ls, l[bad], q[bad] + mid[:, None] * v[bad]) >= self.delta
                     b_lo, b_hi = np.where(good, mid, b_lo), np.where(good, b_hi, mid)
                 step[bad] = b_lo
-            lo = step
-            lam[j, l] = lo
+            lam[b, j, l] = step
         return lam
 
-    def _response_steps(self, s, y, d, pool):
-        """Largest step along `d` answered by some node, per lane out of `s`, and that node.
+    def _answerers(self, y_id, pool):
+        """Pool nodes that answer node `y_id` at the start of a move: pool indices and perms `(F,)`.
 
-        `pool` holds every node at the lanes' targets: positions `(N, m, 2)`, reach `(N,)`,
-        node ids, centroids `(N, 2)` and the lane each node answers.
-        Returns `(steps (L,), answers)`.
+        A pool node `z` answers under permutation `p` iff every pursuer starts within reach:
+        `|y_j - z_p(j)| <= reach`. Memoised; a grown pool is searched only in its new part.
         """
-        z, reach, ids, centroids, lane_of = pool
-        L = len(self.lanes[s])
-        steps, answers = np.full(L, -np.inf), [None] * L
-        # a node can answer from y only if its centroid is within reach of y's centroid (the
-        # centroid moves by at most the longest single move): a cheap, exact pre-filter
-        near = np.flatnonzero(np.hypot(*(centroids - y.mean(axis=0)).T) <= reach)
-        if not len(near):
+        z, reach, _, centroids, _ = pool
+        ni, pi, upto = self._answer_memo.get(y_id, (np.zeros(0, dtype=int), np.zeros(0, dtype=int), 0))
+        if upto < len(z):
+            y = self.nodes[y_id].positions
+            # cheap, exact pre-filter: the centroids of answering configurations are within reach
+            new = upto + np.flatnonzero(np.hypot(*(centroids[upto:] - y.mean(axis=0)).T) <= reach[upto:])
+            gap = y[None, :, None, :] - z[new][:, None, :, :]  # (Q, m, m, 2)
+            c = (gap[..., 0] ** 2 + gap[..., 1] ** 2)[:, np.arange(self.m), self.perms]  # (Q, P, m)
+            qi, p = np.nonzero((c <= (reach[new] * reach[new])[:, None, None]).all(axis=2))
+            ni, pi = np.concatenate([ni, new[qi]]), np.concatenate([pi, p])
+            self._answer_memo[y_id] = (ni, pi, len(z))
+        return ni, pi
+
+    def _response_steps(self, s, y, y_ids, d, pool):
+        """Largest step along `d` answered by some node, per (search, lane): `(B, L)`, and answers.
+
+        `y (B, m, 2)` are the start nodes `y_ids`, `d (B, m, 2)` the moves. `pool` holds every
+        node at the lanes' targets: positions `(N, m, 2)`, reach `(N,)`, node ids, centroids
+        `(N, 2)` and the lane each node answers. `answers[b][l]` is `(node id, perm)` for the best
+        answering node, or None.
+        """
+        z, reach, ids, _, lane_of = pool
+        B, L = len(y_ids), len(self.lanes[s])
+        steps, answers = np.full((B, L), -np.inf), [[None] * L for _ in range(B)]
+        parts = [self._answerers(y_id, pool) for y_id in y_ids]
+        sizes = [len(part[0]) for part in parts]
+        if not sum(sizes):
             return steps, answers
-        zp = z[near][:, self.perms]  # (N, P, m, 2)
-        e = y - zp
-        c = np.einsum("npjk,npjk->npj", e, e) - (reach[near] * reach[near])[:, None, None]
-        a = np.einsum("jk,jk->j", d, d)
-        b = 2.0 * np.einsum("npjk,jk->npj", e, d)
+        ni, pi = np.concatenate([part[0] for part in parts]), np.concatenate([part[1] for part in parts])
+        bi = np.repeat(np.arange(B), sizes)
+        e = y[bi] - z[ni[:, None], self.perms[pi]]  # (F, m, 2): pursuer j to its answering point
+        c = np.einsum("fjk,fjk->fj", e, e) - (reach[ni] * reach[ni])[:, None]
+        dq = d[bi]
+        a = np.einsum("fjk,fjk->fj", dq, dq)
+        b2 = 2.0 * np.einsum("fjk,fjk->fj", e, dq)
         with np.errstate(invalid="ignore", divide="ignore"):
-            root = (-b + np.sqrt(np.maximum(b * b - 4.0 * a * c, 0.0))) / (2.0 * a)
-        root = np.where(a > 0, root, np.inf)
-        root = np.where(c <= 0, root, -np.inf).min(axis=-1)  # (N, P)
-        best_perm = root.argmax(axis=1)
-        value = root[np.arange(len(near)), best_perm]
-        lanes = lane_of[near]
-        order = np.lexsort((-value, lanes))  # by lane, best value first
-        first = order[np.r_[True, lanes[order][1:] != lanes[order][:-1]]]
-        steps[lanes[first]] = value[first]
-        for k in first:
-            answers[lanes[k]] = (int(ids[near[k]]), self.perms[best_perm[k]])
+            root = (-b2 + np.sqrt(np.maximum(b2 * b2 - 4.0 * a * c, 0.0))) / (2.0 * a)
+        value = np.where(a > 0, root, np.inf).min(axis=1)  # (F,): exit from some pursuer's reach
+        key = bi * L + lane_of[ni]
+        order = np.lexsort((-value, key))  # by (search, lane), best value first
+        first = order[np.r_[True, key[order][1:] != key[order][:-1]]]
+        steps.flat[key[first]] = value[first]
+        for f in first:
+            answers[bi[f]][lane_of[ni[f]]] = (int(ids[ni[f]]), self.perms[pi[f]])
         return steps, answers
 
-    def line_search(self, s, y_id, w, movers, pools):
-        """Largest step from node `y_id` towards target `w`, moving only pursuers `movers`."""
-        y = self.nodes[y_id].positions
-        target = self.targets[w]
-        perm, _ = self.assignment(y, target)
-        d = (target[perm] - y) * movers[:, None]
-        length = float(np.max(np.hypot(d[:, 0], d[:, 1])))
-        if length < self.min_step:
-            return None
-        self.searches += 1
-        resp, answer = self._response_steps(s, y, d, pools[s])
-        hold = self._hold_steps(s, y, d, resp)  # (m, L)
-        lam = np.maximum(hold.max(axis=0), resp)
-        step = min(1.0, float(lam.min()))
-        if step * length < self.min_step:
-            return None
-        hit = step >= 1.0 and bool(movers.all())
-        x = target[perm].copy() if hit else y + step * d
-        held, responses = {}, {}
-        for li, t in enumerate(self.lanes[s].targets):
-            j = int(np.argmax(hold[:, li]))
-            if hold[j, li] >= step:
-                held[int(t)] = j
-            else:
-                responses[int(t)] = answer[li]
-        node = SynthesisNode(s, x, -1, (y_id, np.arange(self.m)), responses, held, f"towards target {w}")
-        remaining = 0.0 if hit else self._distance_of(x, w)
-        return node, remaining, hit
+    def _assign(self, y, targets):
+        """Assignment of every start `y (B, m, 2)` to its target `(B, m, 2)`: perms and costs."""
+        if self.assignment is bottleneck_kernel:
+            return bottleneck_batch(y, targets)
+        out = [self.assignment(a, b) for a, b in zip(y, targets)]
+        return np.array([p for p, _ in out], dtype=int).reshape(len(y), self.m), np.array([c for _, c in out])
+
+    def line_searches(self, s, jobs, pools):
+        """Largest steps from nodes towards targets, for jobs `(node id, target, movers)` at `s`.
+
+        Returns one `(node, remaining distance, hit)` per job, or None where no step of at least
+        `min_step` exists.
+        """
+        out = [None] * len(jobs)
+        if not jobs:
+            return out
+        y = np.array([self.nodes[i].positions for i, _, _ in jobs])  # (B, m, 2)
+        target = self._target_array[[w for _, w, _ in jobs]]
+        movers = np.array([mv for _, _, mv in jobs])
+        perm, _ = self._assign(y, target)
+        goal = np.take_along_axis(target, perm[:, :, None], axis=1)
+        d = (goal - y) * movers[:, :, None]
+        length = np.hypot(d[..., 0], d[..., 1]).max(axis=1)
+        live = np.flatnonzero(length >= self.min_step)
+        if not len(live):
+            return out
+        self.searches += len(live)
+        y, d, goal, length = y[live], d[live], goal[live], length[live]
+        resp, answer = self._response_steps(s, y, [jobs[b][0] for b in live], d, pools[s])
+        hold = self._hold_steps(s, y, d, resp)  # (B, m, L)
+        held_by = hold.argmax(axis=1)  # (B, L)
+        hold_best = np.take_along_axis(hold, held_by[:, None, :], axis=1)[:, 0, :]
+        step = np.minimum(1.0, np.maximum(hold_best, resp).min(axis=1))
+        hit = (step >= 1.0) & movers[live].all(axis=1)
+        x = np.where(hit[:, None, None], goal, y + np.maximum(step, 0.0)[:, None, None] * d)
+        moved = np.flatnonzero(step * length >= self.min_step)
+        if not len(moved):
+            return out
+        remaining = np.zeros(len(live))
+        far = moved[~hit[moved]]
+        if len(far):
+            remaining[far] = self._assign(x[far], target[live[far]])[1]
+        lane_targets = [int(t) for t in self.lanes[s].targets]
+        for b in moved:
+            y_id, w, _ = jobs[live[b]]
+            held, responses = {}, {}
+            for li, t in enumerate(lane_targets):
+                if hold_best[b, li] >= step[b]:
+                    held[t] = int(held_by[b, li])
+                else:
+                    responses[t] = answer[b][li]
+            node = SynthesisNode(s, x[b].copy(), -1, (y_id, np.arange(self.m)), responses, held,
+                                 f"towards target {w}")
+            out[live[b]] = (node, float(remaining[b]), bool(hit[b]))
+        return out
 
     def _pools(self):
-        """Per anchor `s`: every node at the targets of lanes out of `s`, grouped by lane."""
+        """Per anchor `s`: every node at the targets of lanes out of `s`, in order of node id.
+
+        Nodes are only ever added, so a later round's pool extends an earlier one's: what was
+        worked out against a prefix of a pool (`_answerers`) stays valid.
+        """
+        positions = np.array([node.positions for node in self.nodes]).reshape(-1, self.m, 2)
+        anchor = np.array([node.anchor for node in self.nodes], dtype=int)
         pools = []
         for s in range(self.n):
-            z, reach, ids, starts = [], [], [], [0]
-            for li, t in enumerate(self.lanes[s].targets):
-                members = self.by_anchor[t]
-                ids += members
-                z += [self.nodes[i].positions for i in members]
-                reach += [self.reach[s][li]] * len(members)
-                starts.append(len(ids))
-            z = np.array(z).reshape(len(ids), self.m, 2)
-            lane_of = np.repeat(np.arange(len(starts) - 1), np.diff(starts))
-            pools.append((z, np.array(reach), np.array(ids, dtype=int), z.mean(axis=1), lane_of))
+            lane_at = np.full(self.n, -1)
+            lane_at[self.lanes[s].targets] = np.arange(len(self.lanes[s]))
+            ids = np.flatnonzero(lane_at[anchor] >= 0)
+            lane_of = lane_at[anchor[ids]]
+            z = positions[ids]
+            pools.append((z, self.reach[s][lane_of], ids, z.mean(axis=1), lane_of))
         return pools
 
     # -- rounds ------------------------------------------------------------------------------
     def run(self, labels) -> Synthesis:
         n, nt = self.n, len(self.targets)
         reached = np.zeros((n, nt), dtype=bool)
-        best = [dict() for _ in range(n)]  # (target, movers) -> (node id, remaining distance)
+        best = [{} for _ in range(n)]  # per anchor: target -> movers -> (node id, remaining distance)
         for s in range(n):
             for w, x in enumerate(self.targets):
                 if self.closes_in(s, x):
@@ -252,68 +299,79 @@ class _Synthesiser:
             rounds += 1
             snapshot = self._pools()
             added = 0
-            fresh = [[i for i in self.by_anchor[s] if self.born[i] == rounds - 1] for s in range(n)]
-            # targets nearest to being a hub first, so the round can stop as soon as one is
-            for w in sorted(range(nt), key=lambda w: -int(reached[:, w].sum())):
-                for s in range(n):
-                    if reached[s, w]:
-                        continue
-                    for g, movers in enumerate(self.movers):
-                        added += self._advance(s, w, g, movers, fresh[s], best, reached, snapshot, rounds)
-                        if reached[s, w]:
-                            break
-                if reached[:, w].all():
-                    break
-            hub = self._hub(reached)
+            # if several targets become hubs in this round, take the one nearest to being a hub
+            # when the round began (the paper's figure 1: the cut formation, not anchor 0's)
+            priority = sorted(range(nt), key=lambda w: -int(reached[:, w].sum()))
+            for s in range(n):
+                fresh = [i for i in self.by_anchor[s] if self.born[i] == rounds - 1]
+                # everybody moves first; one pursuer alone only towards targets that did not
+                # reach (a lone mover never reaches: the others stay where they are)
+                for phase in (range(1), range(1, len(self.movers))):
+                    open_targets = np.flatnonzero(~reached[s])
+                    if len(open_targets) and len(phase):
+                        added += self._advance(s, open_targets, phase, fresh, best[s], reached, snapshot, rounds)
+            hub = self._hub(reached, priority)
             if not added:
                 break
         return Synthesis(self.nodes, self.targets, hub, rounds, self.searches, reached)
 
-    def _advance(self, s, w, g, movers, fresh, best, reached, snapshot, rounds) -> int:
-        """Best new node at `s` towards target `w` moving pursuers `movers`; 1 if one was added."""
-        old = best[s].get((w, g))
-        others = [v[0] for (w2, g2), v in best[s].items() if w2 == w and g2 != g and self.born[v[0]] < rounds]
-        near = sorted(fresh, key=lambda i: self._distance(i, w))[:self.fan_out]
-        sources = [i for i in near + others if old is None or self._distance(i, w) < old[1]]
-        if old is not None and self.born[old[0]] < rounds:
-            sources.append(old[0])
-        found = None
-        for y_id in dict.fromkeys(sources):
-            out = self.line_search(s, y_id, w, movers, snapshot)
-            if out and (found is None or out[1] < found[1]):
-                found = out
-        if found is None:
-            return 0
-        node, remaining, hit = found
-        if old is not None and remaining > old[1] - self.min_step and not hit:
-            return 0
-        if self.closes_in(s, node.positions):
-            node.rank, node.reposition, node.responses, node.held = 0, None, {}, {}
-        else:
-            node.rank = rounds
-        best[s][(w, g)] = (self.add(node, rounds), remaining)
-        reached[s, w] |= hit
-        return 1
+    def _advance(self, s, targets, groups, fresh, best, reached, snapshot, rounds) -> int:
+        """Best new node at `s` towards each of `targets` for each mover group; nodes added.
 
-    def _distance(self, i: int, w: int) -> float:
-        """Bottleneck distance from node `i` to target `w` (distance units), memoised."""
-        if self.assignment is bottleneck_kernel:  # one vectorised row per node, to every target
-            row = self._rows.get(i)
-            if row is None:
-                row = self._rows[i] = bottleneck_values(self.nodes[i].positions, self._target_array)
-            return float(row[w])
-        key = (i, w)
-        if key not in self._distances:
-            self._distances[key] = self._distance_of(self.nodes[i].positions, w)
-        return self._distances[key]
+        Sources depend only on nodes of earlier rounds (`best` is this anchor's record of the
+        nodes nearest each target), so all these line searches are one batch.
+        """
+        near = np.zeros((0, len(self.targets)), dtype=int)
+        if fresh:
+            rows = np.array([self._row(i) for i in fresh])  # (F, W)
+            near = np.asarray(fresh)[np.argsort(rows, axis=0, kind="stable")[:self.fan_out]]
+        jobs, keys = [], []
+        for w in targets:
+            record = best.setdefault(int(w), {})
+            for g in groups:
+                old = record.get(g)
+                others = [v[0] for g2, v in record.items() if g2 != g and self.born[v[0]] < rounds]
+                sources = [int(i) for i in list(near[:, w]) + others
+                           if old is None or self._row(int(i))[w] < old[1]]
+                if old is not None and self.born[old[0]] < rounds:
+                    sources.append(old[0])
+                jobs += [(y_id, int(w), self.movers[g]) for y_id in dict.fromkeys(sources)]
+                keys += [(int(w), g)] * len(dict.fromkeys(sources))
+        found = {}
+        for key, out in zip(keys, self.line_searches(s, jobs, snapshot)):
+            if out and (key not in found or out[1] < found[key][1]):
+                found[key] = out
+        added = 0
+        for (w, g), (node, remaining, hit) in found.items():
+            old = best[w].get(g)
+            if old is not None and remaining > old[1] - self.min_step and not hit:
+                continue
+            if self.closes_in(s, node.positions):
+                node.rank, node.reposition, node.responses, node.held = 0, None, {}, {}
+            else:
+                node.rank = rounds
+            best[w][g] = (self.add(node, rounds), remaining)
+            reached[s, w] |= hit
+            added += 1
+        return added
 
-    def _distance_of(self, x: np.ndarray, w: int) -> float:
-        return float(self.assignment(x, self.targets[w])[1])
+    def _row(self, i: int) -> np.ndarray:
+        """Transition distances from node `i` to every target `(W,)` (distance units), memoised."""
+        row = self._rows.get(i)
+        if row is None:
+            x = self.nodes[i].positions
+            if self.assignment is bottleneck_kernel:
+                row = bottleneck_values(x, self._target_array)
+            else:
+                row = np.array([self.assignment(x, t)[1] for t in self.targets])
+            self._rows[i] = row
+        return row
 
     @staticmethod
-    def _hub(reached):
-        full = np.flatnonzero(reached.all(axis=0))
-        return int(full[0]) if len(full) else None
+    def _hub(reached, priority=None):
+        """The first target (in `priority` order, default by index) reached at every anchor."""
+        full = reached.all(axis=0)
+        return next((int(w) for w in (priority if priority is not None else range(len(full))) if full[w]), None)
 
 
 def synthesise(game: Game, targets, labels=None, *, tol: float = 1e-9, max_rounds: int = 16,

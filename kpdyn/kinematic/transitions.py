@@ -21,7 +21,8 @@ __all__ = [
     "bottleneck_assignment",
     "bottleneck_transition",
     "bottleneck_values",
-    "bottleneck_kernel", "bottleneck_values",
+    "bottleneck_kernel",
+    "bottleneck_batch",
     "greedy_assignment",
     "greedy_bottleneck",
 ]
@@ -136,6 +137,30 @@ def bottleneck_values(starts, targets):
     c = np.hypot(diff[..., 0], diff[..., 1])
     picked = c[:, np.arange(m), perms]  # (W, m!, m)
     return picked.max(axis=2).min(axis=1)
+
+
+def bottleneck_batch(starts, targets):
+    """`bottleneck_kernel` for many pairs: `starts, targets (B, m, 2)` -> `(perms (B, m), values (B,))`.
+
+    Vectorised enumeration for `m <= 5`, with the kernel's tie rule (least sum among the optimal
+    permutations); else one assignment per pair.
+    """
+    B, m = starts.shape[:2]
+    if m > 5:
+        out = [bottleneck_kernel(a, b) for a, b in zip(starts, targets)]
+        return (np.array([p for p, _ in out], dtype=np.intp).reshape(B, m),
+                np.array([v for _, v in out], dtype=float))
+    perms = _PERMS.get(m)
+    if perms is None:
+        perms = _PERMS[m] = np.array(list(itertools.permutations(range(m))), dtype=np.intp)
+    diff = starts[:, :, None, :] - targets[:, None, :, :]  # (B, m, m, 2)
+    c = np.hypot(diff[..., 0], diff[..., 1])
+    picked = c[:, np.arange(m), perms]  # (B, m!, m)
+    worst = picked.max(axis=2)
+    best = worst.min(axis=1)
+    sums = np.where(worst == best[:, None], picked.sum(axis=2), np.inf)
+    k = np.argmin(sums, axis=1)
+    return perms[k], best
 
 
 def bottleneck_transition(starts, targets):
