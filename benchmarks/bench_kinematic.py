@@ -1,6 +1,9 @@
 """Kinematic solver benchmarks: median wall times over several runs, printed as a table.
 
-    python benchmarks/bench_kinematic.py [--repeat 3] [--quick] [--heptagon]
+    python benchmarks/bench_kinematic.py [--repeat 3] [--quick] [--scaling]
+
+`--quick` skips the critical-speed rows; `--scaling` adds solves at 1.1 x the corollary speed for
+n = 5..9 anchors and m = 1..3 pursuers, to show how the cost grows.
 """
 
 import argparse
@@ -8,6 +11,7 @@ import statistics
 import time
 
 import kpdyn
+from kpdyn.kinematic.bounds import corollary_evader_bound
 
 
 def timed(fn, repeat):
@@ -19,18 +23,27 @@ def timed(fn, repeat):
     return statistics.median(times), out
 
 
+def solve_row(n, m, k, repeat):
+    t, sol = timed(lambda: kpdyn.solve(kpdyn.Game(kpdyn.regular_polygon(n), m, k)), repeat)
+    st = sol.stats
+    return (f"solve n={n} m={m} k={k:.4g}", t, sol.outcome,
+            f"{st.get('formations', 0)} formations, {st.get('synthesis nodes', 0)} nodes, "
+            f"{st.get('line searches', 0)} line searches, {st.get('rounds', 0)} rounds")
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--quick", action="store_true", help="skip the critical-speed rows")
-    ap.add_argument("--heptagon", action="store_true", help="add critical_speed for n=7, m=3 (long)")
+    ap.add_argument("--scaling", action="store_true", help="add solves for n = 5..9, m = 1..3")
     args = ap.parse_args()
-    rows = []
-    for n, m, k in [(5, 2, 0.35), (5, 1, 0.815), (7, 1, 0.905), (5, 4, 0.05), (7, 3, 0.35)]:
-        t, sol = timed(lambda: kpdyn.solve(kpdyn.Game(kpdyn.regular_polygon(n), m, k)), args.repeat)
-        rows.append((f"solve n={n} m={m} k={k}", t, sol.outcome, f"{sol.stats.get('line searches', 0)} line searches"))
+    rows = [solve_row(n, m, k, args.repeat) for n, m, k in
+            [(5, 2, 0.35), (5, 1, 0.815), (7, 1, 0.905), (5, 4, 0.05), (7, 3, 0.35)]]
+    if args.scaling:
+        rows += [solve_row(n, m, 1.1 * corollary_evader_bound(n, m), args.repeat)
+                 for m in (1, 2, 3) for n in range(5, 10) if m < n]
     if not args.quick:
-        for n, m in [(5, 1), (5, 2)] + ([(7, 3)] if args.heptagon else []):
+        for n, m in [(5, 1), (5, 2), (7, 3)]:
             t, b = timed(lambda: kpdyn.critical_speed(kpdyn.regular_polygon(n), m, tol=1e-3), 1)
             rows.append((f"critical_speed n={n} m={m}", t, f"[{b.low:.4f}, {b.high:.4f}]", f"{len(b.probes)} solves"))
     print(f"{'case':32s} {'median s':>9s}  {'result':22s} notes")

@@ -92,13 +92,14 @@ def test_clip_of_two_squares():
 
 def test_transition_arrows_and_shape_check(pentagon):
     game, strategy = pentagon
-    target = strategy.nodes[strategy.nodes[0].reposition].positions
-    fig = plot_transition(strategy.hub, target)
-    moved = int((np.hypot(*(target - strategy.hub).T) > 0).sum())
+    start = next(nd for nd in strategy.nodes if nd.reposition is not None)
+    target = strategy.nodes[start.reposition].positions
+    fig = plot_transition(start.positions, target)
+    moved = int((np.hypot(*(target - start.positions).T) > 0).sum())
     assert len(gids(fig, "transition")) == moved >= 1
     assert len(gids(fig, "start")) == len(gids(fig, "target")) == 2
     with pytest.raises(kpdyn.InvalidInputError):
-        plot_transition(strategy.hub, target[:1])
+        plot_transition(start.positions, target[:1])
 
 
 def test_strategy_arrows_at_an_anchor(pentagon):

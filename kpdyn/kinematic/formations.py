@@ -8,7 +8,8 @@ a point. Finding one is a set cover. The search here is exact for the groups it 
    memoised; pairs whose regions are too far apart to meet are pruned by a segment-distance bound;
 2. an optimal cover may be taken to be a partition (dropping a lane from a group never lowers its
    margin); whether lanes split into at most `m` groups of margin >= tau is decided by an exact
-   backtracking search, and the largest such tau by bisection.
+   backtracking search (pairwise-incompatible lanes first, compatibility as bit masks), and the
+   largest such tau by bisection, which jumps to the margin each split found achieves.
 
 No grid sampling is involved, so slivers near the critical speed are found.
 """
@@ -120,36 +121,87 @@ class GroupCache:
         return self.best(frozenset((a, b, c)))[1]
 
 
-def _partition(members, m: int, tau: float, cache: GroupCache, budget: int):
-    """Lanes split into <= m groups, each with common margin >= tau; None if none (or budget hit)."""
-    groups: list[list[int]] = []
-    steps = [0]
+class _Partitioner:
+    """Exact search for a split of lanes `members` (global indices) into groups with a common margin.
 
-    def fits(lane, group):
-        return (all(cache.pair(lane, a) >= tau for a in group)
-                and all(cache.triple(lane, a, b) >= tau for a, b in itertools.combinations(group, 2)))
+    Pair margins are read once into a matrix; triples come from the cache when a search needs them.
+    """
 
-    def place(i):
-        if i == len(members):
-            return True
-        steps[0] += 1
-        if steps[0] > budget:
-            return False
-        lane = members[i]
-        for g in groups:
-            if fits(lane, g):
-                g.append(lane)
-                if place(i + 1):
-                    return True
-                g.pop()
-        if len(groups) < m:
-            groups.append([lane])
-            if place(i + 1):
+    def __init__(self, members, cache: GroupCache):
+        self.members, self.cache = list(members), cache
+        n = len(self.members)
+        self.pair = np.full((n, n), -np.inf)
+        for i, a in enumerate(self.members):
+            self.pair[i, i] = cache.best(frozenset([a]))[1]
+            for j in range(i + 1, n):
+                self.pair[i, j] = self.pair[j, i] = cache.pair(a, self.members[j])
+        self._triples: dict[tuple[int, int, int], float] = {}
+
+    def triple(self, i: int, j: int, k: int) -> float:
+        key = tuple(sorted((i, j, k)))
+        value = self._triples.get(key)
+        if value is None:
+            value = self._triples[key] = self.cache.triple(*(self.members[t] for t in key))
+        return value
+
+    def split(self, m: int, tau: float, budget: int):
+        """At most `m` groups (frozensets of global indices), each of common margin >= tau; None
+        if there is none or the search took more than `budget` steps."""
+        n = len(self.members)
+        ok = self.pair >= tau
+        if not ok.diagonal().all():
+            return None
+        np.fill_diagonal(ok, False)
+        masks = [sum(1 << int(j) for j in np.flatnonzero(row)) for row in ok]
+        # lanes that pairwise cannot share a group need groups of their own: a greedy clique of
+        # them goes first (no symmetric branching); more than `m` of them settles the answer
+        by_freedom = [int(i) for i in np.argsort(ok.sum(axis=1), kind="stable")]
+        clique = []
+        for i in by_freedom:
+            if all(not ok[i, c] for c in clique):
+                clique.append(i)
+        if len(clique) > m:
+            return None
+        order = clique + [i for i in by_freedom if i not in clique]
+        groups: list[list[int]] = []
+        allowed: list[int] = []  # per group: lanes compatible with every member, as a bit mask
+        steps = [0]
+
+        def fits(x, g):
+            if not (allowed[g] >> x) & 1:
+                return False
+            members = groups[g]
+            return all(self.triple(x, members[a], members[b]) >= tau
+                       for a in range(len(members)) for b in range(a + 1, len(members)))
+
+        def place(t):
+            if t == n:
                 return True
-            groups.pop()
-        return False
+            steps[0] += 1
+            if steps[0] > budget:
+                return False
+            x = order[t]
+            for g in range(len(groups)):
+                if fits(x, g):
+                    groups[g].append(x)
+                    saved = allowed[g]
+                    allowed[g] &= masks[x]
+                    if place(t + 1):
+                        return True
+                    groups[g].pop()
+                    allowed[g] = saved
+            if len(groups) < m:
+                groups.append([x])
+                allowed.append(masks[x])
+                if place(t + 1):
+                    return True
+                groups.pop()
+                allowed.pop()
+            return False
 
-    return [frozenset(g) for g in groups] if place(0) else None
+        if not place(0):
+            return None
+        return [frozenset(self.members[i] for i in g) for g in groups]
 
 
 def formation_for_lanes(game: Game, lanes, *, kind: str = "lanes", label: str = "",
@@ -171,18 +223,21 @@ def formation_for_lanes(game: Game, lanes, *, kind: str = "lanes", label: str = 
         if margin <= cache.tol:
             return None
         return Formation(lanes, x[None, :].copy(), (lanes,), margin, kind, label)
-    lo = cache.tol
-    best = _partition(members, m, lo, cache, budget)
+    search = _Partitioner(members, cache)
+    best = search.split(m, cache.tol, budget)
     if best is None:
         return None
-    hi = max(cache.best(frozenset([i]))[1] for i in members)
+    lo = min(cache.margin(g) for g in best)  # achieved, so feasible
+    hi = float(search.pair.diagonal().max())
     for _ in range(bisections):  # largest threshold at which a partition exists
+        if hi - lo <= 2.0 ** -bisections * hi:
+            break
         mid = 0.5 * (lo + hi)
-        found = _partition(members, m, mid, cache, budget)
+        found = search.split(m, mid, budget)
         if found is None:
             hi = mid
         else:
-            best, lo = found, mid
+            best, lo = found, max(mid, min(cache.margin(g) for g in found))
     groups = list(best)
     groups = [g for g in groups if g]
     margin = min(cache.best(g)[1] for g in groups)

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import kpdyn
-from kpdyn.kinematic.bounds import corollary_evader_bound
+from kpdyn.kinematic.bounds import PAPER_LEMMA_SPEEDS, corollary_evader_bound
 
 
 def check_bracket(b, n, m):
@@ -23,7 +23,7 @@ def test_one_pursuer_bracket_is_tight(n):
     assert math.cos(math.pi / n) <= b.high <= math.cos(math.pi / n) + 0.005
 
 
-@pytest.mark.parametrize("n, m", [(6, 2), (7, 2)])
+@pytest.mark.parametrize("n, m", [(6, 2), (6, 3), (7, 2)])
 def test_brackets_close_on_the_corollary(n, m):
     b = kpdyn.critical_speed(kpdyn.regular_polygon(n), m, tol=1e-3)
     check_bracket(b, n, m)
@@ -50,7 +50,22 @@ def test_paper_method_is_certified_too():
 
 
 @pytest.mark.slow
-def test_hexagon_three_pursuers_closes_on_the_corollary():
-    b = kpdyn.critical_speed(kpdyn.regular_polygon(6), 3, tol=1e-3)
-    check_bracket(b, 6, 3)
-    assert b.high <= corollary_evader_bound(6, 3) + 1e-3
+def test_octagon_three_pursuers_closes_on_the_corollary():
+    b = kpdyn.critical_speed(kpdyn.regular_polygon(8), 3, tol=1e-3)
+    check_bracket(b, 8, 3)
+    assert b.high <= corollary_evader_bound(8, 3) + 1e-3
+
+
+@pytest.mark.slow
+def test_heptagon_three_pursuers_win_below_the_papers_lemma_speed():
+    """The paper's chain of formations gives 0.323 for (7, 3); kpdyn certifies a hub strategy
+    at a lower speed, which a simulated adversarial evader cannot escape either."""
+    from kpdyn.simulate import AdversarialEvader, simulate
+
+    b = kpdyn.critical_speed(kpdyn.regular_polygon(7), 3, tol=1e-3)
+    check_bracket(b, 7, 3)
+    assert b.high < PAPER_LEMMA_SPEEDS[(7, 3)]
+    sol = b.high_solution
+    for start in range(7):
+        timeline = simulate(sol.game, sol.strategy, AdversarialEvader(depth=3, departure_samples=4), start_anchor=start)
+        assert timeline.captured

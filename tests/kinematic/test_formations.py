@@ -1,3 +1,4 @@
+import itertools
 import math
 
 import numpy as np
@@ -59,3 +60,46 @@ def test_sliver_is_found_exactly():
     f = formation_for_lanes(game, single_anchor_lanes(game, 0))
     assert f is not None and 0 < f.margin < 1e-3
     assert np.all(margins(lane_set(game, single_anchor_lanes(game, 0)), f.positions) > 0)
+
+
+def _set_partitions(items, m):
+    """Every split of `items` into at most `m` non-empty blocks."""
+    if not items:
+        yield []
+        return
+    first, rest = items[0], items[1:]
+    for split in _set_partitions(rest, m):
+        for i in range(len(split)):
+            yield split[:i] + [[first] + split[i]] + split[i + 1:]
+        if len(split) < m:
+            yield [[first]] + split
+
+
+@pytest.mark.parametrize("n, m, k, side", [(5, 2, 0.33, (0,)), (5, 2, 0.4, (1, 2)), (6, 3, 0.3, (0, 1)),
+                                           (6, 2, 0.52, (0,)), (7, 3, 0.3, (2,))])
+def test_partition_search_agrees_with_brute_force(n, m, k, side):
+    """The backtracking split exists at tau exactly when some set partition into <= m blocks has
+    every block's (Helly) margin >= tau, at thresholds around every group margin value."""
+    from kpdyn.kinematic.formations import _Partitioner
+
+    game = kpdyn.Game(kpdyn.regular_polygon(n), m, k)
+    cache = GroupCache(game)
+    lanes = cut_lanes(game, side) if len(side) > 1 else single_anchor_lanes(game, side[0])
+    members = sorted(cache.index[(lane.source, lane.target)] for lane in lanes)[:8]
+    search = _Partitioner(members, cache)
+    def block_margin(block):  # Helly: the least margin over the block's singles, pairs, triples
+        return min(cache.margin(frozenset(c)) for size in (1, 2, 3) for c in itertools.combinations(block, size))
+
+    splits = list(_set_partitions(members, m))
+    values = sorted({block_margin(b) for split in splits for b in split})
+    values = [v for v in values if v > 0]
+    assert values
+    for tau in values[:: max(1, len(values) // 12)] + [values[-1] * 1.01]:
+        for eps in (-1e-9, 0.0, 1e-9):
+            t = tau + eps
+            exists = any(all(block_margin(b) >= t for b in split) for split in splits)
+            found = search.split(m, t, budget=10**6)
+            assert (found is not None) == exists, (t, exists)
+            if found is not None:
+                assert sorted(i for g in found for i in g) == members
+                assert all(block_margin(sorted(g)) >= t for g in found) and len(found) <= m

@@ -184,3 +184,21 @@ def test_vectorised_bottleneck_values_match_the_kernel():
         targets = rng.uniform(-1, 1, (7, m, 2))
         expected = [bottleneck_kernel(x, t)[1] for t in targets]
         assert np.allclose(bottleneck_values(x, targets), expected, rtol=0, atol=1e-15)
+
+
+@settings(derandomize=True, max_examples=60, deadline=None)
+@given(st.integers(1, 7), st.integers(0, 10_000), st.booleans())
+def test_batched_bottleneck_matches_the_kernel_pair_by_pair(m, seed, grid):
+    """Same permutation and value as the kernel, ties included (grid points make many ties)."""
+    from kpdyn.kinematic.transitions import bottleneck_batch, bottleneck_kernel
+
+    rng = np.random.default_rng(seed)
+    draw = (lambda shape: rng.integers(0, 3, shape).astype(float)) if grid else (lambda shape: rng.uniform(-1, 1, shape))
+    starts, targets = draw((9, m, 2)), draw((9, m, 2))
+    perms, values = bottleneck_batch(starts, targets)
+    for a, b, p, v in zip(starts, targets, perms, values):
+        kp, kv = bottleneck_kernel(a, b)
+        assert v == kv
+        if m <= 5:  # the enumeration's tie rule; beyond it any optimal assignment will do
+            assert list(p) == list(kp)
+        assert np.hypot(*(a - b[p]).T).max() == pytest.approx(kv, abs=1e-15)
