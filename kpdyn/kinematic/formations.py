@@ -24,7 +24,7 @@ import numpy as np
 from ..game import Game
 from ..layout import Lane
 from .conic import best_common_point
-from .regions import LaneSet, lane_set
+from .regions import LaneSet, lane_set, margins
 
 __all__ = ["Formation", "GroupCache", "formation_for_lanes", "single_anchor_lanes", "cut_lanes",
            "leaving_lanes"]
@@ -131,18 +131,28 @@ class _Partitioner:
         self.members, self.cache = list(members), cache
         n = len(self.members)
         self.pair = np.full((n, n), -np.inf)
+        points = np.zeros((n, n, 2))
         for i, a in enumerate(self.members):
-            self.pair[i, i] = cache.best(frozenset([a]))[1]
+            points[i, i], self.pair[i, i] = cache.best(frozenset([a]))
             for j in range(i + 1, n):
                 self.pair[i, j] = self.pair[j, i] = cache.pair(a, self.members[j])
+                if self.pair[i, j] > -np.inf:
+                    points[i, j] = points[j, i] = cache.best(frozenset((a, self.members[j])))[0]
+        # attained lower bound of every triple margin: the best of the three pair points, each
+        # at its least margin over the three lanes; a cone program only where this is not enough
+        at = np.minimum(self.pair[:, :, None], margins(cache.lanes, points)[:, :, self.members])  # (n, n, n)
+        self.lower = np.maximum(np.maximum(at, at.transpose(0, 2, 1)), at.transpose(2, 1, 0))
         self._triples: dict[tuple[int, int, int], float] = {}
 
-    def triple(self, i: int, j: int, k: int) -> float:
+    def triple_reaches(self, i: int, j: int, k: int, tau: float) -> bool:
+        """Whether lanes `i, j, k` (local indices) share a point of margin >= tau."""
+        if self.lower[i, j, k] >= tau:
+            return True
         key = tuple(sorted((i, j, k)))
         value = self._triples.get(key)
         if value is None:
             value = self._triples[key] = self.cache.triple(*(self.members[t] for t in key))
-        return value
+        return value >= tau
 
     def split(self, m: int, tau: float, budget: int):
         """At most `m` groups (frozensets of global indices), each of common margin >= tau; None
@@ -163,6 +173,7 @@ class _Partitioner:
         if len(clique) > m:
             return None
         order = clique + [i for i in by_freedom if i not in clique]
+        rest = [sum(1 << i for i in order[t:]) for t in range(n + 1)]  # lanes not yet placed
         groups: list[list[int]] = []
         allowed: list[int] = []  # per group: lanes compatible with every member, as a bit mask
         steps = [0]
@@ -171,7 +182,7 @@ class _Partitioner:
             if not (allowed[g] >> x) & 1:
                 return False
             members = groups[g]
-            return all(self.triple(x, members[a], members[b]) >= tau
+            return all(self.triple_reaches(x, members[a], members[b], tau)
                        for a in range(len(members)) for b in range(a + 1, len(members)))
 
         def place(t):
@@ -180,6 +191,12 @@ class _Partitioner:
             steps[0] += 1
             if steps[0] > budget:
                 return False
+            if len(groups) == m:  # forward check: every lane left must still fit some group
+                room = 0
+                for mask in allowed:
+                    room |= mask
+                if rest[t] & ~room:
+                    return False
             x = order[t]
             for g in range(len(groups)):
                 if fits(x, g):
@@ -227,7 +244,7 @@ def formation_for_lanes(game: Game, lanes, *, kind: str = "lanes", label: str = 
     best = search.split(m, cache.tol, budget)
     if best is None:
         return None
-    lo = min(cache.margin(g) for g in best)  # achieved, so feasible
+    lo = min(cache.best(g)[1] for g in best)  # attained by the group's common point, so feasible
     hi = float(search.pair.diagonal().max())
     for _ in range(bisections):  # largest threshold at which a partition exists
         if hi - lo <= 2.0 ** -bisections * hi:
@@ -237,7 +254,7 @@ def formation_for_lanes(game: Game, lanes, *, kind: str = "lanes", label: str = 
         if found is None:
             hi = mid
         else:
-            best, lo = found, max(mid, min(cache.margin(g) for g in found))
+            best, lo = found, max(mid, min(cache.best(g)[1] for g in found))
     groups = list(best)
     groups = [g for g in groups if g]
     margin = min(cache.best(g)[1] for g in groups)
