@@ -84,6 +84,10 @@ class Synthesis:
     reached: np.ndarray  # (n, len(targets)) bool: target certified at anchor
 
 
+# unit directions (2, D) of the projections that pre-filter answering nodes
+_DIRECTIONS = np.array([[np.cos(a), np.sin(a)] for a in np.pi * np.arange(4) / 4]).T
+
+
 def _permutations(m: int, limit: int = 6) -> np.ndarray:
     if m <= limit:
         return np.array(list(itertools.permutations(range(m))), dtype=int).reshape(-1, m)
@@ -128,16 +132,15 @@ class _Synthesiser:
         return len(self.nodes) - 1
 
     # -- exact line searches, a batch at a time ------------------------------------------------
-    def _hold_steps(self, s, y, d, floor):
+    def _hold_steps(self, s, y, d, floor, m0, m1):
         """Largest step along `d` keeping each pursuer's margin >= delta: `(B, m, L)`.
 
-        `y, d (B, m, 2)`: starts and moves of a batch of line searches from anchor `s`. Only steps
+        `y, d (B, m, 2)`: starts and moves of a batch of line searches from anchor `s`; `m0`, `m1`
+        `(B, m, L)`: whether each pursuer blocks each lane at the start and at the end. Only steps
         above `floor[b, l]` (what responses already give) are resolved exactly; below it the value
         is a valid lower bound.
         """
         ls = self.lanes[s]
-        m0 = margins(ls, y) >= self.delta  # (B, m, L)
-        m1 = margins(ls, y + d) >= self.delta
         lam = np.where(m0, np.where(m1, 1.0, 0.0), -np.inf)
         b, j, l = np.nonzero(m0 & ~m1)
         if len(b):
@@ -163,12 +166,15 @@ class _Synthesiser:
         A pool node `z` answers under permutation `p` iff every pursuer starts within reach:
         `|y_j - z_p(j)| <= reach`. Memoised; a grown pool is searched only in its new part.
         """
-        z, reach, _, centroids, _ = pool
+        z, reach, _, shadows, _ = pool
         ni, pi, upto = self._answer_memo.get(y_id, (np.zeros(0, dtype=int), np.zeros(0, dtype=int), 0))
         if upto < len(z):
             y = self.nodes[y_id].positions
-            # cheap, exact pre-filter: the centroids of answering configurations are within reach
-            new = upto + np.flatnonzero(np.hypot(*(centroids[upto:] - y.mean(axis=0)).T) <= reach[upto:])
+            # cheap, exact pre-filter: projected on a line, an assignment moves no point by less
+            # than the sorted (1-D bottleneck) matching does, so answering nodes have
+            # sorted projections within reach of y's on every one of `_DIRECTIONS`
+            gap = np.abs(shadows[upto:] - np.sort(y @ _DIRECTIONS, axis=0)).max(axis=(1, 2))
+            new = upto + np.flatnonzero(gap <= reach[upto:])
             gap = y[None, :, None, :] - z[new][:, None, :, :]  # (Q, m, m, 2)
             c = (gap[..., 0] ** 2 + gap[..., 1] ** 2)[:, np.arange(self.m), self.perms]  # (Q, P, m)
             qi, p = np.nonzero((c <= (reach[new] * reach[new])[:, None, None]).all(axis=2))
@@ -176,13 +182,14 @@ class _Synthesiser:
             self._answer_memo[y_id] = (ni, pi, len(z))
         return ni, pi
 
-    def _response_steps(self, s, y, y_ids, d, pool):
+    def _response_steps(self, s, y, y_ids, d, pool, need):
         """Largest step along `d` answered by some node, per (search, lane): `(B, L)`, and answers.
 
-        `y (B, m, 2)` are the start nodes `y_ids`, `d (B, m, 2)` the moves. `pool` holds every
-        node at the lanes' targets: positions `(N, m, 2)`, reach `(N,)`, node ids, centroids
-        `(N, 2)` and the lane each node answers. `answers[b][l]` is `(node id, perm)` for the best
-        answering node, or None.
+        `y (B, m, 2)` are the start nodes `y_ids`, `d (B, m, 2)` the moves; only lanes where
+        `need (B, L)` are worked out (the others are held throughout: -inf there). `pool` holds
+        every node at the lanes' targets: positions `(N, m, 2)`, reach `(N,)`, node ids, sorted
+        projections `(N, m, D)` on `_DIRECTIONS` and the lane each node answers. `answers[b][l]` is `(node id, perm)`
+        for the best answering node, or None.
         """
         z, reach, ids, _, lane_of = pool
         B, L = len(y_ids), len(self.lanes[s])
@@ -193,6 +200,10 @@ class _Synthesiser:
             return steps, answers
         ni, pi = np.concatenate([part[0] for part in parts]), np.concatenate([part[1] for part in parts])
         bi = np.repeat(np.arange(B), sizes)
+        keep = need[bi, lane_of[ni]]
+        bi, ni, pi = bi[keep], ni[keep], pi[keep]
+        if not len(bi):
+            return steps, answers
         e = y[bi] - z[ni[:, None], self.perms[pi]]  # (F, m, 2): pursuer j to its answering point
         c = np.einsum("fjk,fjk->fj", e, e) - (reach[ni] * reach[ni])[:, None]
         dq = d[bi]
@@ -237,8 +248,13 @@ class _Synthesiser:
             return out
         self.searches += len(live)
         y, d, goal, length = y[live], d[live], goal[live], length[live]
-        resp, answer = self._response_steps(s, y, [jobs[b][0] for b in live], d, pools[s])
-        hold = self._hold_steps(s, y, d, resp)  # (B, m, L)
+        ls = self.lanes[s]
+        m0 = margins(ls, y) >= self.delta  # (B, m, L)
+        m1 = margins(ls, y + d) >= self.delta
+        # a pursuer in a lane's convex region at both ends holds it throughout: no answer needed
+        need = ~(m0 & m1).any(axis=1)
+        resp, answer = self._response_steps(s, y, [jobs[b][0] for b in live], d, pools[s], need)
+        hold = self._hold_steps(s, y, d, resp, m0, m1)  # (B, m, L)
         held_by = hold.argmax(axis=1)  # (B, L)
         hold_best = np.take_along_axis(hold, held_by[:, None, :], axis=1)[:, 0, :]
         step = np.minimum(1.0, np.maximum(hold_best, resp).min(axis=1))
@@ -272,6 +288,7 @@ class _Synthesiser:
         worked out against a prefix of a pool (`_answerers`) stays valid.
         """
         positions = np.array([node.positions for node in self.nodes]).reshape(-1, self.m, 2)
+        shadows = np.sort(positions @ _DIRECTIONS, axis=1)  # (N, m, D): sorted projections
         anchor = np.array([node.anchor for node in self.nodes], dtype=int)
         pools = []
         for s in range(self.n):
@@ -279,8 +296,7 @@ class _Synthesiser:
             lane_at[self.lanes[s].targets] = np.arange(len(self.lanes[s]))
             ids = np.flatnonzero(lane_at[anchor] >= 0)
             lane_of = lane_at[anchor[ids]]
-            z = positions[ids]
-            pools.append((z, self.reach[s][lane_of], ids, z.mean(axis=1), lane_of))
+            pools.append((positions[ids], self.reach[s][lane_of], ids, shadows[ids], lane_of))
         return pools
 
     # -- rounds ------------------------------------------------------------------------------
