@@ -117,7 +117,7 @@ def test_curve_is_monotone_and_carries_only_rechecked_strategies():
 
     curve = critical_speed_curve(kpdyn.regular_polygon(4), 1, [1e4, 30.0, 60.0, 200.0], tol=0.005)
     assert list(curve.accelerations) == [30.0, 60.0, 200.0, 1e4]
-    assert np.all(np.diff(curve.high) <= 0)
+    assert np.all(curve.high[1:] <= curve.high[:-1])  # never increases with a (inf <= inf: none certified)
     assert curve.high[0] > curve.high[-1] + 0.05  # at a = 30 the pursuers need a much higher speed
     for a, hi, b, carried in zip(curve.accelerations, curve.high, curve.brackets, curve.carried):
         assert hi <= b.high and (carried or hi == b.high)
@@ -129,11 +129,11 @@ def test_curve_is_monotone_and_carries_only_rechecked_strategies():
 
 @pytest.mark.slow
 def test_pentagon_curve_is_monotone_and_converges_to_kinematic():
-    """Issue 3: two pursuers on the pentagon, six accelerations; about 7 minutes."""
+    """Issue 3: two pursuers on the pentagon, six accelerations; about a minute."""
     from kpdyn.dynamic import critical_speed_curve
 
     curve = critical_speed_curve(kpdyn.regular_polygon(5), 2, [10.0, 20.0, 50.0, 100.0, 1e3, 1e4], tol=1e-3)
-    assert np.all(np.diff(curve.high) <= 0)
+    assert np.all(curve.high[1:] <= curve.high[:-1])  # never increases with a (inf <= inf: none certified)
     assert abs(curve.high[-1] - curve.kinematic_high) <= 0.005
     assert abs(curve.brackets[-1].high - curve.kinematic.high) <= 0.005  # before any carrying, too
     assert curve.kinematic_high >= curve.kinematic.low
