@@ -35,6 +35,8 @@ def _parser() -> argparse.ArgumentParser:
     s.add_argument("--speed", type=float, required=True, help="pursuer speed")
     c = sub.add_parser("critical-speed", parents=[common, accel], help="bracket of the critical speed ratio")
     c.add_argument("--tol", type=float, default=1e-3, help="bracket resolution (default 1e-3)")
+    c.add_argument("--scan", type=int, default=4,
+                   help="probes below the bisected bracket, for wins a failed probe hid (default 4; 0: none)")
     v = sub.add_parser("verify", parents=[common], help="solve the kinematic game, then verify its strategy "
                        "under an acceleration bound")
     v.add_argument("--speed", type=float, required=True, help="pursuer speed")
@@ -151,7 +153,7 @@ def main(argv=None) -> int:
             return 0
         from .verdicts import critical_speed
 
-        b = critical_speed(layout, args.pursuers, limits=limits, progress=_progress, **options)
+        b = critical_speed(layout, args.pursuers, limits=limits, progress=_progress, scan=args.scan, **options)
         print(f"critical speed ratio k* in [{b.low:.6f}, {b.high:.6f}]")
         print(b.message)
         print(f"time: {time.perf_counter() - start:.2f} s, {len(b.probes)} solves")

@@ -22,7 +22,7 @@ def solve(game: Game, *, limits=None, **options):
 
 def critical_speed(layout: Layout, pursuers: int, *, limits=None, **options):
     """Certified bracket of the critical speed ratio; with `limits` for the dynamic game.
-    Options: `tol`, `capture_radius`, `evader_speed`, `method`, `progress`, `k_max`."""
+    Options: `tol`, `capture_radius`, `evader_speed`, `method`, `progress`, `k_max`, `scan`."""
     if limits is None:
         from .kinematic.critical import critical_speed as kinematic
 

@@ -38,16 +38,21 @@ class SpeedBracket:
 
 def critical_speed(layout: Layout, pursuers: int, *, tol: float = 1e-3, evader_speed: float = 1.0,
                    capture_radius: float = 0.0, method: str = "general", k_max: float = 2.0,
-                   progress=None, solver=None, **solve_options) -> SpeedBracket:
+                   scan: int = 4, progress=None, solver=None, **solve_options) -> SpeedBracket:
     """Bracket the critical speed ratio of `layout` with `pursuers` pursuers.
 
     `low` is the evader certificate's bound. `high` is found by probing upwards from `low`
     (at `low + tol`, then `low + 64 tol`, doubling) until a hub strategy is certified, then
-    bisecting down to within `tol` of the last uncertified probe. `progress(k, solution)` is called after each probe.
+    bisecting down to within `tol` of the last uncertified probe. The synthesis is not monotone
+    in k (a probe may fail where a lower one wins), so `scan` evenly spaced probes between `low`
+    and that last failure follow; the lowest that wins is bisected down the same way.
+    `progress(k, solution)` is called after each probe.
     `solver(game, method=..., **solve_options)` (default the kinematic `solve`) decides each probe.
     """
     if not (isinstance(tol, (int, float)) and math.isfinite(tol) and tol > 0):
         raise InvalidInputError(f"tol must be finite and > 0, got {tol!r}")
+    if not (isinstance(scan, int) and scan >= 0):
+        raise InvalidInputError(f"scan must be an integer >= 0, got {scan!r}")
     start = time.perf_counter()
     base = Game(layout, pursuers, 1.0 * evader_speed, evader_speed, capture_radius)
     cert = evader_speed_bound(layout, pursuers, capture_radius)
@@ -76,13 +81,26 @@ def critical_speed(layout: Layout, pursuers: int, *, tol: float = 1e-3, evader_s
     if best is None:
         return SpeedBracket(low, math.inf, cert, None, tuple(probes),
                             f"no pursuer win certified up to k = {k_max:g}", {"total": time.perf_counter() - start})
-    while best[0] - failed > tol:
-        k = 0.5 * (failed + best[0])
+
+    def bisect(failed, best):
+        while best[0] - failed > tol:
+            k = 0.5 * (failed + best[0])
+            sol = probe(k)
+            if sol.outcome == "pursuers":
+                best = (k, sol)
+            else:
+                failed = k
+        return failed, best
+
+    failed, best = bisect(failed, best)
+    below = low
+    for i in range(1, scan + 1 if failed - low > 2 * tol else 1):
+        k = low + (failed - low) * i / (scan + 1)
         sol = probe(k)
         if sol.outcome == "pursuers":
-            best = (k, sol)
-        else:
-            failed = k
+            failed, best = bisect(below, (k, sol))
+            break
+        below = k
     msg = (f"evader wins below {low:.6g} ({cert.reason}); pursuers win from every start at "
            f"{best[0]:.6g}; not certified at {failed:.6g}")
     return SpeedBracket(low, best[0], cert, best[1], tuple(probes), msg, {"total": time.perf_counter() - start})

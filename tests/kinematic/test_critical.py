@@ -69,3 +69,26 @@ def test_heptagon_three_pursuers_win_below_the_papers_lemma_speed():
     for start in range(7):
         timeline = simulate(sol.game, sol.strategy, AdversarialEvader(depth=3, departure_samples=4), start_anchor=start)
         assert timeline.captured
+
+
+class _Verdict:
+    def __init__(self, outcome):
+        self.outcome = outcome
+
+
+def test_scan_finds_a_win_below_a_failed_probe():
+    """A non-monotone oracle (wins on [0.37, 0.40] and from 0.47): bisection alone ends near 0.47;
+    the scan below the last failure finds the lower window and bisects it to within tol."""
+    def oracle(game, **_):
+        k = game.speed_ratio
+        return _Verdict("pursuers" if 0.37 <= k <= 0.40 or k >= 0.47 else "undecided")
+
+    layout = kpdyn.regular_polygon(7)
+    low = kpdyn.critical_speed(layout, 3, solver=oracle, scan=0).low
+    plain = kpdyn.critical_speed(layout, 3, solver=oracle, scan=0, tol=1e-3)
+    assert 0.47 <= plain.high <= 0.471
+    scanned = kpdyn.critical_speed(layout, 3, solver=oracle, scan=4, tol=1e-3)
+    assert 0.37 <= scanned.high <= 0.371
+    assert scanned.low == low and len(scanned.probes) > len(plain.probes)
+    with pytest.raises(kpdyn.InvalidInputError, match="scan"):
+        kpdyn.critical_speed(layout, 3, solver=oracle, scan=-1)
