@@ -14,6 +14,10 @@ lane (roots of a quadratic for responses, a ray leaving a convex region for hold
 adds at most one node per (anchor, target, movers): the one closest to `W`, if it gains at least
 `1e-4` of the layout's diameter. A target reached at every anchor is a
 *hub*: the pursuers walk there first, wherever they start.
+
+A round's searches depend only on nodes of earlier rounds, so each anchor's searches run as one
+vectorised batch; which nodes answer a start node is worked out once and extended as the pool of
+nodes grows.
 """
 
 from __future__ import annotations
