@@ -258,6 +258,8 @@ def formation_for_lanes(game: Game, lanes, *, kind: str = "lanes", label: str = 
     groups = list(best)
     groups = [g for g in groups if g]
     margin = min(cache.best(g)[1] for g in groups)
+    if margin <= cache.tol:  # a split accepted on bounds, whose cone points fall short by rounding
+        return None
     points = [cache.best(g)[0] for g in groups]
     while len(points) < m:  # spare pursuers double the weakest group
         weakest = min(range(len(groups)), key=lambda j: cache.best(groups[j])[1] if groups[j] else np.inf)

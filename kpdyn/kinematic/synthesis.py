@@ -330,6 +330,8 @@ class _Synthesiser:
                     open_targets = np.flatnonzero(~reached[s])
                     if len(open_targets) and len(phase):
                         added += self._advance(s, open_targets, phase, fresh, best[s], reached, snapshot, rounds)
+                if reached.all(axis=0).any():  # a hub: the rest of the round is not needed
+                    break
             hub = self._hub(reached, priority)
             if not added:
                 break
