@@ -93,14 +93,13 @@ def critical_speed(layout: Layout, pursuers: int, *, tol: float = 1e-3, evader_s
         return failed, best
 
     failed, best = bisect(failed, best)
-    below = low
-    for i in range(1, scan + 1 if failed - low > 2 * tol else 1):
-        k = low + (failed - low) * i / (scan + 1)
-        sol = probe(k)
-        if sol.outcome == "pursuers":
-            failed, best = bisect(below, (k, sol))
-            break
-        below = k
+    if failed - low > 2 * tol:  # room below the bracket for a win that a failed probe hid
+        grid = [low + (failed - low) * i / (scan + 1) for i in range(1, scan + 1)]
+        for below, k in zip([low] + grid, grid):
+            sol = probe(k)
+            if sol.outcome == "pursuers":
+                failed, best = bisect(below, (k, sol))
+                break
     msg = (f"evader wins below {low:.6g} ({cert.reason}); pursuers win from every start at "
            f"{best[0]:.6g}; not certified at {failed:.6g}")
     return SpeedBracket(low, best[0], cert, best[1], tuple(probes), msg, {"total": time.perf_counter() - start})
