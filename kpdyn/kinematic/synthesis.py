@@ -357,8 +357,9 @@ class _Synthesiser:
                            if old is None or self._row(int(i))[w] < old[1]]
                 if old is not None and self.born[old[0]] < rounds:
                     sources.append(old[0])
-                jobs += [(y_id, int(w), self.movers[g]) for y_id in dict.fromkeys(sources)]
-                keys += [(int(w), g)] * len(dict.fromkeys(sources))
+                sources = list(dict.fromkeys(sources))  # each once, in order
+                jobs += [(y_id, int(w), self.movers[g]) for y_id in sources]
+                keys += [(int(w), g)] * len(sources)
         found = {}
         for key, out in zip(keys, self.line_searches(s, jobs, snapshot)):
             if out and (key not in found or out[1] < found[key][1]):

@@ -55,12 +55,18 @@ def _perfect(mask):
 _PERMS = {}
 
 
-def _enumerated(c):
-    """Bottleneck assignment of a small (m <= 5) finite matrix by enumerating permutations."""
-    m = c.shape[0]
+def _permutations(m):
+    """Every permutation of range(m) as rows of an (m!, m) array, memoised."""
     perms = _PERMS.get(m)
     if perms is None:
         perms = _PERMS[m] = np.array(list(itertools.permutations(range(m))), dtype=np.intp)
+    return perms
+
+
+def _enumerated(c):
+    """Bottleneck assignment of a small (m <= 5) finite matrix by enumerating permutations."""
+    m = c.shape[0]
+    perms = _permutations(m)
     picked = c[np.arange(m), perms]  # (m!, m)
     worst = picked.max(axis=1)
     best = worst.min()
@@ -130,9 +136,7 @@ def bottleneck_values(starts, targets):
     m = len(starts)
     if m > 5:
         return np.array([bottleneck_kernel(starts, t)[1] for t in targets])
-    perms = _PERMS.get(m)
-    if perms is None:
-        perms = _PERMS[m] = np.array(list(itertools.permutations(range(m))), dtype=np.intp)
+    perms = _permutations(m)
     diff = starts[None, :, None, :] - targets[:, None, :, :]  # (W, m, m, 2)
     c = np.hypot(diff[..., 0], diff[..., 1])
     picked = c[:, np.arange(m), perms]  # (W, m!, m)
@@ -150,9 +154,7 @@ def bottleneck_batch(starts, targets):
         out = [bottleneck_kernel(a, b) for a, b in zip(starts, targets)]
         return (np.array([p for p, _ in out], dtype=np.intp).reshape(B, m),
                 np.array([v for _, v in out], dtype=float))
-    perms = _PERMS.get(m)
-    if perms is None:
-        perms = _PERMS[m] = np.array(list(itertools.permutations(range(m))), dtype=np.intp)
+    perms = _permutations(m)
     diff = starts[:, :, None, :] - targets[:, None, :, :]  # (B, m, m, 2)
     c = np.hypot(diff[..., 0], diff[..., 1])
     picked = c[:, np.arange(m), perms]  # (B, m!, m)
