@@ -14,7 +14,7 @@ from ..errors import InvalidInputError
 from ..game import Game
 from ..kinematic.critical import SpeedBracket
 from ..kinematic.critical import critical_speed as _kinematic_critical_speed
-from ..kinematic.evader import evader_certificate
+from ..kinematic.evader_verdict import angular_certificate, check_evader_method, grid_certificate
 from ..kinematic.solve import Solution, solve_with
 from ..layout import Layout
 from .checker import check_strategy
@@ -39,15 +39,16 @@ def _limits(limits) -> Limits:
 CRUISE_LADDER = (1.0, 0.9, 0.8, 0.7)
 
 
-def _solve_at(game: Game, limits: Limits, method: str, tol: float, max_rounds: int) -> Solution:
+def _solve_at(game: Game, limits: Limits, method: str, tol: float, max_rounds: int, evader: str, h) -> Solution:
     model = DynamicModel(game, limits)
     lanes = inner_lanes(game, limits, delay=model.delay)
     return solve_with(game, method=method, tol=tol, max_rounds=max_rounds, lanes=lanes, model=model,
-                      checker=lambda g, strategy: check_strategy(g, limits, strategy), limits=limits)
+                      checker=lambda g, strategy: check_strategy(g, limits, strategy), limits=limits,
+                      evader=evader, h=h)
 
 
 def solve(game: Game, limits: Limits, *, method: str = "general", tol: float = 1e-9, max_rounds: int = 16,
-          cruise_ladder=CRUISE_LADDER) -> Solution:
+          cruise_ladder=CRUISE_LADDER, evader: str = "auto", h: float | None = None) -> Solution:
     """Decide `game` for pursuers bounded by `limits` (see `kpdyn.kinematic.solve` for the options).
 
     Needs `game.capture_radius > 0` to certify a pursuer win (see `model`); with `r = 0` the
@@ -58,6 +59,10 @@ def solve(game: Game, limits: Limits, *, method: str = "general", tol: float = 1
     the fractions of `cruise_ladder` of the pursuer speed are tried in turn. A strategy for cruise
     speed `v' <= v` is valid for top speed `v`. It is checked in the game at `v'`, which is
     `solution.stats["cruise speed"]`.
+
+    The evader certificates (`evader`, `h`: see `kpdyn.kinematic.solve`) are the kinematic ones,
+    valid here because bounded acceleration only weakens the pursuers. They are tried in the game
+    itself only, never in a slower cruise game (an evader win there says nothing about this one).
     """
     if not isinstance(game, Game):
         raise InvalidInputError(f"game must be a kpdyn.Game, got {type(game).__name__}")
@@ -65,14 +70,22 @@ def solve(game: Game, limits: Limits, *, method: str = "general", tol: float = 1
     ladder = tuple(float(f) for f in cruise_ladder)
     if not ladder or any(not 0 < f <= 1 for f in ladder):
         raise InvalidInputError(f"cruise_ladder must hold fractions in (0, 1], got {cruise_ladder!r}")
-    if game.capture_radius <= 0 and evader_certificate(game) is None:
+    check_evader_method(evader)
+    if game.capture_radius <= 0:
+        cert = angular_certificate(game, evader)
+        note = ""
+        if cert is None:
+            cert, note = grid_certificate(game, evader, h=h)
+        if cert is not None:
+            return Solution(game, "evader", method, None, cert, None, cert.reason, limits=limits)
         return Solution(game, "undecided", method, None, None, None,
                         "capture radius 0: a pursuer that has to brake cannot reach the apex of a lane's region "
-                        "in time, so no close-in can be certified; give capture_radius > 0", limits=limits)
+                        "in time, so no close-in can be certified; give capture_radius > 0"
+                        + (f"; {note}" if note else ""), limits=limits)
     first = None
     for fraction in ladder:
         cruise = game.with_speed(game.pursuer_speed * fraction)
-        sol = _solve_at(cruise, limits, method, tol, max_rounds)
+        sol = _solve_at(cruise, limits, method, tol, max_rounds, evader if fraction == 1.0 else "none", h)
         first = first or sol
         if sol.outcome == "evader" or (sol.outcome == "pursuers" and fraction == 1.0):
             return replace(sol, game=game, stats={**sol.stats, "cruise speed": cruise.pursuer_speed})

@@ -9,7 +9,8 @@ from dataclasses import dataclass, field
 from ..errors import InvalidInputError
 from ..game import Game
 from ..layout import Layout
-from .evader import EvaderCertificate, evader_speed_bound
+from .evader import evader_speed_bound
+from .evader_verdict import SPEED_CEILING, check_evader_method, grid_speed_bound, uses_grid
 from .solve import Solution, solve
 
 __all__ = ["SpeedBracket", "critical_speed"]
@@ -17,15 +18,16 @@ __all__ = ["SpeedBracket", "critical_speed"]
 
 @dataclass(frozen=True, eq=False)
 class SpeedBracket:
-    """`low <= k* <= high` (speed ratios). Below `low` the evader wins (`low_certificate`); at
-    `high` the pursuers win from every start (`high_solution`, whose strategy has a hub).
+    """`low <= k* <= high` (speed ratios). Up to `low` the evader wins from some start
+    (`low_certificate`: angular, or a grid safe set, see its `kind` and `anchors`); at `high` the
+    pursuers win from every start (`high_solution`, whose strategy has a hub).
     `high` is `inf` when no probe up to the search limit was certified. `probes` lists
     `(k, outcome, seconds)` of every solve made.
     """
 
     low: float
     high: float
-    low_certificate: EvaderCertificate
+    low_certificate: object  # EvaderCertificate or SafeSetCertificate
     high_solution: Solution | None
     probes: tuple = ()
     message: str = ""
@@ -38,7 +40,8 @@ class SpeedBracket:
 
 def critical_speed(layout: Layout, pursuers: int, *, tol: float = 1e-3, evader_speed: float = 1.0,
                    capture_radius: float = 0.0, method: str = "general", k_max: float = 2.0,
-                   scan: int = 4, progress=None, solver=None, **solve_options) -> SpeedBracket:
+                   scan: int = 4, progress=None, solver=None, evader: str = "auto", h: float | None = None,
+                   **solve_options) -> SpeedBracket:
     """Bracket the critical speed ratio of `layout` with `pursuers` pursuers.
 
     `low` is the evader certificate's bound. `high` is found by probing upwards from `low`
@@ -47,21 +50,38 @@ def critical_speed(layout: Layout, pursuers: int, *, tol: float = 1e-3, evader_s
     in k (a probe may fail where a lower one wins), so `scan` evenly spaced probes between `low`
     and that last failure follow; the lowest that wins is bisected down the same way.
     `progress(k, solution)` is called after each probe.
-    `solver(game, method=..., **solve_options)` (default the kinematic `solve`) decides each probe.
+    `solver(game, method=..., evader="none", **solve_options)` (default the kinematic `solve`)
+    decides each pursuer probe.
+
+    `low` is the best evader certificate that `evader` allows (`"auto"`: the angular bound, then,
+    where `kinematic.evader_verdict.uses_grid` says so, the largest speed ratio with a checked grid
+    safe set of cell side `h`, bisected to `tol` between the angular bound and `k* <= 1`;
+    `"angular"`; `"grid"`: the grid alone).
     """
     if not (isinstance(tol, (int, float)) and math.isfinite(tol) and tol > 0):
         raise InvalidInputError(f"tol must be finite and > 0, got {tol!r}")
     if not (isinstance(scan, int) and scan >= 0):
         raise InvalidInputError(f"scan must be an integer >= 0, got {scan!r}")
+    check_evader_method(evader)
     start = time.perf_counter()
     base = Game(layout, pursuers, 1.0 * evader_speed, evader_speed, capture_radius)
     cert = evader_speed_bound(layout, pursuers, capture_radius)
-    low = cert.speed_bound
+    low = cert.speed_bound if evader in ("auto", "angular") else 0.0
     probes = []
+    timings = {}
+    if uses_grid(evader, pursuers, capture_radius):
+        t = time.perf_counter()
+        k_grid, grid_cert, grid_probes = grid_speed_bound(layout, pursuers, low=low, high=min(k_max, SPEED_CEILING),
+                                                          tol=tol, evader_speed=evader_speed,
+                                                          capture_radius=capture_radius, h=h)
+        probes.extend((k, outcome, 0.0) for k, outcome, _ in grid_probes)
+        timings["grid certificate"] = time.perf_counter() - t
+        if grid_cert is not None and k_grid > low:
+            low, cert = k_grid, grid_cert
 
     def probe(k: float) -> Solution:
         t = time.perf_counter()
-        sol = (solver or solve)(base.with_speed(k * evader_speed), method=method, **solve_options)
+        sol = (solver or solve)(base.with_speed(k * evader_speed), method=method, evader="none", **solve_options)
         probes.append((k, sol.outcome, time.perf_counter() - t))
         if progress is not None:
             progress(k, sol)
@@ -79,8 +99,9 @@ def critical_speed(layout: Layout, pursuers: int, *, tol: float = 1e-3, evader_s
         failed, step = k, (64 * tol if step == tol else 2 * step)
         k = low + step
     if best is None:
+        timings["total"] = time.perf_counter() - start
         return SpeedBracket(low, math.inf, cert, None, tuple(probes),
-                            f"no pursuer win certified up to k = {k_max:g}", {"total": time.perf_counter() - start})
+                            f"no pursuer win certified up to k = {k_max:g}", timings)
 
     def bisect(failed, best):
         while best[0] - failed > tol:
@@ -102,4 +123,5 @@ def critical_speed(layout: Layout, pursuers: int, *, tol: float = 1e-3, evader_s
                 break
     msg = (f"evader wins below {low:.6g} ({cert.reason}); pursuers win from every start at "
            f"{best[0]:.6g}; not certified at {failed:.6g}")
-    return SpeedBracket(low, best[0], cert, best[1], tuple(probes), msg, {"total": time.perf_counter() - start})
+    timings["total"] = time.perf_counter() - start
+    return SpeedBracket(low, best[0], cert, best[1], tuple(probes), msg, timings)

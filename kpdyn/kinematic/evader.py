@@ -37,6 +37,7 @@ class EvaderCertificate:
     speed_bound: float
     reason: str
     anchors: tuple[int, ...] = ()
+    kind: str = "angular"
 
 
 def cover_width(directions, arcs: int) -> float:

@@ -11,7 +11,8 @@ from ..errors import InvalidInputError
 from ..game import Game
 from .catalog import centre, formation_catalog
 from .checker import CheckReport, check_strategy
-from .evader import EvaderCertificate, evader_certificate
+from .evader import EvaderCertificate
+from .evader_verdict import angular_certificate, check_evader_method, grid_certificate
 from .formations import GroupCache
 from .paper import paper_catalog
 from .strategy import Strategy, export_strategy
@@ -94,35 +95,60 @@ def _hub_roots(syn, hub_index):
     return hub, roots
 
 
-def solve(game: Game, *, method: str = "general", tol: float = 1e-9, max_rounds: int = 16) -> Solution:
+def solve(game: Game, *, method: str = "general", tol: float = 1e-9, max_rounds: int = 16,
+          evader: str = "auto", h: float | None = None) -> Solution:
     """Decide `game`: evader certificate first, else synthesise and check a pursuer strategy.
 
     `method="general"` grows the strategy from every single-anchor, cut and leaving-set formation
     with exact bottleneck transitions; `method="paper"` uses only the paper's chain of formations
     and its greedy assignment. `tol` (relative to the layout diameter) is the least blocking
     margin; `max_rounds` bounds the rank of the strategy.
+
+    `evader` picks the evader certificates (`kinematic.evader_verdict`): `"auto"` tries the
+    angular one first and, when no pursuer win is certified and `m <= 2`, the grid safe set with
+    cell side `h` (distance units; default `default_grid_h`); `"angular"`, `"grid"` or `"none"`.
     """
     if not isinstance(game, Game):
         raise InvalidInputError(f"game must be a kpdyn.Game, got {type(game).__name__}")
-    return solve_with(game, method=method, tol=tol, max_rounds=max_rounds)
+    return solve_with(game, method=method, tol=tol, max_rounds=max_rounds, evader=evader, h=h)
 
 
 def solve_with(game: Game, *, method: str, tol: float, max_rounds: int, lanes=None, model=None,
-               checker=check_strategy, limits=None) -> Solution:
+               checker=check_strategy, limits=None, evader: str = "auto", h=None) -> Solution:
     """The pipeline of `solve` with another motion model (the dynamic layer uses it).
 
     `lanes`: the convex regions formations are built in (default the game's); `model`: the
     synthesis model (default kinematic); `checker(game, strategy) -> CheckReport` certifies the
-    result; `limits` is recorded on the solution.
+    result; `limits` is recorded on the solution. The evader certificates are kinematic: they
+    hold for every motion model that is no stronger than the kinematic pursuers.
     """
     if method not in METHODS:
         raise InvalidInputError(f"method must be one of {METHODS}, got {method!r}")
+    check_evader_method(evader)
     timings = {}
     t0 = time.perf_counter()
-    cert = evader_certificate(game)
+    cert = angular_certificate(game, evader)
     timings["evader certificate"] = time.perf_counter() - t0
     if cert is not None:
         return Solution(game, "evader", method, None, cert, None, cert.reason, timings, limits=limits)
+    sol = _pursuer_side(game, method, tol, max_rounds, lanes, model, checker, limits, timings)
+    if sol.outcome == "pursuers":
+        return sol
+    t0 = time.perf_counter()
+    cert, note = grid_certificate(game, evader, h=h)
+    timings["grid certificate"] = time.perf_counter() - t0
+    if cert is None:
+        message = sol.message + (f"; {note}" if note else "")
+        return Solution(game, sol.outcome, method, sol.strategy, None, sol.check, message, timings, sol.stats,
+                        limits)
+    message = cert.reason
+    if sol.strategy is not None and sol.check is not None and sol.check.ok:
+        message += f"; a checked pursuer strategy without hub still wins from its own {len(sol.strategy.nodes)} nodes"
+    return Solution(game, "evader", method, sol.strategy, cert, sol.check, message, timings, sol.stats, limits)
+
+
+def _pursuer_side(game, method, tol, max_rounds, lanes, model, checker, limits, timings) -> Solution:
+    """Synthesise and check a pursuer strategy (no evader certificate)."""
     t0 = time.perf_counter()
     cache = GroupCache(game, tol=tol, lanes=lanes)
     if method == "general":
