@@ -55,6 +55,9 @@ class Layout:
         lanes = tuple(Lane(s, t, float(np.hypot(*(a[t] - a[s])))) for s in range(n) for t in range(n) if s != t)
         object.__setattr__(self, "lanes", lanes)
 
+    def __reduce__(self):  # rebuild through the constructor: validated, anchors read-only again
+        return Layout, (self.anchors, self.name)
+
     @property
     def n(self) -> int:
         """Number of anchors."""

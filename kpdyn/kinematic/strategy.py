@@ -2,12 +2,56 @@
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
-from types import MappingProxyType
 
 import numpy as np
 
-__all__ = ["StrategyNode", "Strategy", "export_strategy"]
+from ..errors import InvalidInputError
+
+__all__ = ["Responses", "StrategyNode", "Strategy", "export_strategy"]
+
+
+class Responses(Mapping):
+    """A read-only `{target anchor: node id}` mapping that pickles and deep-copies.
+
+    (`types.MappingProxyType` is read-only too, but cannot be pickled.)
+    """
+
+    __slots__ = ("_items",)
+
+    def __init__(self, items=()):
+        object.__setattr__(self, "_items", {int(t): int(z) for t, z in dict(items).items()})
+
+    def __getitem__(self, target):
+        return self._items[target]
+
+    def __iter__(self):
+        return iter(self._items)
+
+    def __len__(self):
+        return len(self._items)
+
+    def __setattr__(self, name, value):
+        raise AttributeError("Responses is read-only")
+
+    def __reduce__(self):
+        return Responses, (self._items,)
+
+    def __hash__(self):
+        return hash(frozenset(self._items.items()))
+
+    def __repr__(self):
+        return f"Responses({self._items!r})"
+
+
+def _frozen_array(name: str, value) -> np.ndarray:
+    try:
+        a = np.array(value, dtype=float)
+    except (TypeError, ValueError):
+        raise InvalidInputError(f"{name} must be an array of numbers, got {value!r}") from None
+    a.setflags(write=False)
+    return a
 
 
 @dataclass(frozen=True, eq=False)
@@ -22,7 +66,16 @@ class StrategyNode:
     positions: np.ndarray
     rank: int
     reposition: int | None
-    responses: MappingProxyType
+    responses: Responses
+
+    def __post_init__(self):
+        # read-only positions and responses; any mapping (dict, MappingProxyType) is accepted
+        object.__setattr__(self, "positions", _frozen_array("positions", self.positions))
+        if not isinstance(self.responses, Responses):
+            object.__setattr__(self, "responses", Responses(self.responses))
+
+    def __reduce__(self):  # rebuild through the constructor, so the copy is read-only again
+        return StrategyNode, (self.anchor, self.positions, self.rank, self.reposition, self.responses)
 
 
 @dataclass(frozen=True, eq=False)
@@ -31,6 +84,14 @@ class Strategy:
 
     nodes: tuple[StrategyNode, ...]
     hub: np.ndarray | None
+
+    def __post_init__(self):
+        object.__setattr__(self, "nodes", tuple(self.nodes))
+        if self.hub is not None:
+            object.__setattr__(self, "hub", _frozen_array("hub", self.hub))
+
+    def __reduce__(self):
+        return Strategy, (self.nodes, self.hub)
 
     @property
     def anchors_covered(self) -> tuple[int, ...]:
@@ -67,11 +128,6 @@ def export_strategy(synthesis, roots, hub=None) -> Strategy:
             j, perm = node.reposition
             rep = visit(j, tuple(int(v) for v in perm[lab]))
         responses = {t: visit(j, tuple(int(v) for v in perm[lab])) for t, (j, perm) in node.responses.items()}
-        positions = node.positions[lab].copy()
-        positions.setflags(write=False)
-        out.append(StrategyNode(node.anchor, positions, node.rank, rep, MappingProxyType(responses)))
+        out.append(StrategyNode(node.anchor, node.positions[lab], node.rank, rep, Responses(responses)))
         done += 1
-    if hub is not None:
-        hub = np.array(hub, float)
-        hub.setflags(write=False)
     return Strategy(tuple(out), hub)
