@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 from .errors import InvalidInputError
 from .layout import Layout
-from .validation import positive
+from .validation import count, positive
 
 __all__ = ["Game"]
 
@@ -29,17 +29,10 @@ class Game:
     def __post_init__(self):
         if not isinstance(self.layout, Layout):
             raise InvalidInputError(f"layout must be a kpdyn.Layout, got {type(self.layout).__name__}")
-        if isinstance(self.pursuers, bool) or not isinstance(self.pursuers, int) or self.pursuers < 1:
-            raise InvalidInputError(f"pursuers must be an integer >= 1, got {self.pursuers!r}")
+        object.__setattr__(self, "pursuers", count("pursuers", self.pursuers, 1))
         object.__setattr__(self, "pursuer_speed", positive("pursuer_speed", self.pursuer_speed))
         object.__setattr__(self, "evader_speed", positive("evader_speed", self.evader_speed))
-        try:
-            r = float(self.capture_radius)
-        except (TypeError, ValueError):
-            raise InvalidInputError(f"capture_radius must be a number, got {self.capture_radius!r}") from None
-        if not math.isfinite(r) or r < 0:
-            raise InvalidInputError(f"capture_radius must be finite and >= 0, got {self.capture_radius!r}")
-        object.__setattr__(self, "capture_radius", r)
+        object.__setattr__(self, "capture_radius", positive("capture_radius", self.capture_radius, allow_zero=True))
 
     @property
     def speed_ratio(self) -> float:

@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 
 from .errors import InvalidInputError, LayoutFileError
+from .validation import positive
 
 __all__ = ["Layout", "Lane", "regular_polygon", "read_layout", "parse_layout"]
 
@@ -88,8 +89,7 @@ def regular_polygon(n: int, radius: float = 1.0) -> Layout:
     """Regular `n`-gon of circumradius `radius`: anchor 0 on the positive y axis, counter-clockwise."""
     if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 2:
         raise InvalidInputError(f"n must be an integer >= 2, got {n!r}")
-    if not np.isfinite(radius) or radius <= 0:
-        raise InvalidInputError(f"radius must be finite and > 0, got {radius!r}")
+    radius = positive("radius", radius)
     theta = np.pi / 2 + 2 * np.pi * np.arange(n) / n
     return Layout(radius * np.column_stack([np.cos(theta), np.sin(theta)]), name=f"regular:{n}")
 
@@ -128,4 +128,7 @@ def parse_layout(spec: str) -> Layout:
         except ValueError:
             raise InvalidInputError(f"layout 'regular:N' needs an integer N, got {value!r}") from None
         return regular_polygon(n)
+    if not Path(spec).exists():
+        raise LayoutFileError(f"cannot read layout file {spec!r}: no such file; use regular:N (e.g. regular:5) "
+                              "or a file of 'x y' lines")
     return read_layout(spec)

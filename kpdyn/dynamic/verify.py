@@ -25,6 +25,7 @@ import numpy as np
 from ..errors import InvalidInputError
 from ..game import Game
 from ..kinematic.regions import margins
+from ..kinematic.strategy import Strategy
 from .interception import inner_lanes, lane_margin_from_rest
 from .limits import Limits
 from .model import walk_points
@@ -105,6 +106,9 @@ def verify(game: Game, limits: Limits, strategy) -> VerifyReport:
         raise InvalidInputError(f"game must be a kpdyn.Game, got {type(game).__name__}")
     if not isinstance(limits, Limits):
         raise InvalidInputError(f"limits must be a kpdyn.dynamic.Limits, got {type(limits).__name__}")
+    if not isinstance(strategy, Strategy):
+        raise InvalidInputError(f"strategy must be a kpdyn Strategy (e.g. kpdyn.solve(game).strategy), got "
+                                f"{type(strategy).__name__}")
     t0 = time.perf_counter()
     v, a = game.pursuer_speed, limits.max_acceleration
     layout = game.layout

@@ -6,9 +6,9 @@ import math
 import time
 from dataclasses import dataclass, field
 
-from ..errors import InvalidInputError
 from ..game import Game
 from ..layout import Layout
+from ..validation import count, fraction
 from .evader import EvaderCertificate, evader_speed_bound
 from .solve import Solution, solve
 
@@ -49,10 +49,7 @@ def critical_speed(layout: Layout, pursuers: int, *, tol: float = 1e-3, evader_s
     `progress(k, solution)` is called after each probe.
     `solver(game, method=..., **solve_options)` (default the kinematic `solve`) decides each probe.
     """
-    if not (isinstance(tol, (int, float)) and math.isfinite(tol) and tol > 0):
-        raise InvalidInputError(f"tol must be finite and > 0, got {tol!r}")
-    if not (isinstance(scan, int) and scan >= 0):
-        raise InvalidInputError(f"scan must be an integer >= 0, got {scan!r}")
+    tol, scan = fraction("tol", tol), count("scan", scan, 0)
     start = time.perf_counter()
     base = Game(layout, pursuers, 1.0 * evader_speed, evader_speed, capture_radius)
     cert = evader_speed_bound(layout, pursuers, capture_radius)

@@ -9,6 +9,7 @@ import numpy as np
 
 from ..errors import InvalidInputError
 from ..game import Game
+from ..validation import count, fraction
 from .catalog import centre, formation_catalog
 from .checker import CheckReport, check_strategy
 from .evader import EvaderCertificate, evader_certificate
@@ -117,6 +118,7 @@ def solve_with(game: Game, *, method: str, tol: float, max_rounds: int, lanes=No
     """
     if method not in METHODS:
         raise InvalidInputError(f"method must be one of {METHODS}, got {method!r}")
+    tol, max_rounds = fraction("tol", tol), count("max_rounds", max_rounds, 1)
     timings = {}
     t0 = time.perf_counter()
     cert = evader_certificate(game)
