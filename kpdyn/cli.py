@@ -3,9 +3,11 @@
 from __future__ import annotations
 
 import argparse
+import re
 import sys
 import time
 
+from . import __version__
 from .errors import InvalidInputError, KpdynError
 from .game import Game
 from .layout import parse_layout
@@ -21,6 +23,7 @@ class _Parser(argparse.ArgumentParser):
 
 def _parser() -> argparse.ArgumentParser:
     p = _Parser(prog="kpdyn", description="Certified keep-away pursuit-evasion verdicts.")
+    p.add_argument("--version", action="version", version=f"kpdyn {__version__}")
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
     common = _Parser(add_help=False)
     common.add_argument("--layout", required=True, help="regular:N or a file of 'x y' lines")
@@ -109,6 +112,22 @@ def _accelerations(text: str) -> list[float]:
         raise InvalidInputError(f"--accelerations must be comma-separated numbers, got {text!r}") from None
 
 
+# the API names fields (`pursuer_speed`); where the CLI is the caller, the message names the flag
+_FLAGS = {"pursuers": "--pursuers", "pursuer_speed": "--speed", "evader_speed": "--evader-speed",
+          "capture_radius": "--capture-radius", "max_acceleration": "--max-acceleration",
+          "max_jerk": "--max-jerk", "tol": "--tol", "scan": "--scan"}
+
+
+def _message(command: str, exc: Exception) -> str:
+    if command in ("sweep", "plot"):  # a study file names its own fields
+        return str(exc)
+    flags = {**_FLAGS, "tol": "--slack"} if command == "verify" else _FLAGS
+    match = re.match(r"(\w+)\b", str(exc))
+    if isinstance(exc, InvalidInputError) and match and match.group(1) in flags:
+        return flags[match.group(1)] + str(exc)[match.end():]
+    return str(exc)
+
+
 def main(argv=None) -> int:
     args = _parser().parse_args(argv)
     try:
@@ -130,12 +149,13 @@ def main(argv=None) -> int:
             sol = solve(game, method=args.method, tol=args.slack)
             print(sol.summary())
             if sol.strategy is None or not sol.check.ok:
-                return 0
+                print("nothing to verify: the kinematic game has no checked strategy")
+                return 1
             report = verify(game, limits, sol.strategy)
             print(report.table())
             print(f"holds: {sum(h.ok for h in report.holds)} of {len(report.holds)} pass")
             print("every edge and hold passes" if report.ok else f"first failure: {report.first_failure}")
-            return 0
+            return 0 if report.ok else 1
         Game(layout, args.pursuers, 1.0, args.evader_speed, args.capture_radius)  # validate early
         start = time.perf_counter()
         options = dict(tol=args.tol, evader_speed=args.evader_speed, capture_radius=args.capture_radius,
@@ -159,7 +179,7 @@ def main(argv=None) -> int:
         print(f"time: {time.perf_counter() - start:.2f} s, {len(b.probes)} solves")
         return 0
     except KpdynError as exc:
-        print(f"kpdyn: error: {exc}", file=sys.stderr)
+        print(f"kpdyn: error: {_message(args.command, exc)}", file=sys.stderr)
         return 2
 
 

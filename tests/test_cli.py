@@ -25,10 +25,10 @@ def test_critical_speed_prints_bracket(capsys):
 @pytest.mark.parametrize("args, needle", [
     (["solve", "--layout", "regular:1", "--pursuers", "1", "--speed", "1"], "n must be"),
     (["solve", "--layout", "regular:4", "--pursuers", "0", "--speed", "1"], "pursuers"),
-    (["solve", "--layout", "regular:4", "--pursuers", "1", "--speed", "-1"], "pursuer_speed"),
-    (["solve", "--layout", "regular:4", "--pursuers", "1", "--speed", "nan"], "pursuer_speed"),
+    (["solve", "--layout", "regular:4", "--pursuers", "1", "--speed", "-1"], "--speed"),
+    (["solve", "--layout", "regular:4", "--pursuers", "1", "--speed", "nan"], "--speed"),
     (["solve", "--layout", "regular:4", "--pursuers", "1", "--speed", "1", "--capture-radius", "-1"],
-     "capture_radius"),
+     "--capture-radius"),
     (["solve", "--layout", "/nonexistent.txt", "--pursuers", "1", "--speed", "1"], "cannot read"),
     (["solve", "--layout", "regular:4", "--pursuers", "x", "--speed", "1"], "invalid int"),
 ])
@@ -62,15 +62,15 @@ def test_dynamic_solve_and_verify(capsys):
     assert "max acceleration 10000" in out and "verdict: pursuers" in out
     assert main(["verify", *args, "--max-acceleration", "1e4"]) == 0
     assert "every edge and hold passes" in capsys.readouterr().out
-    assert main(["verify", *args, "--max-acceleration", "2"]) == 0
+    assert main(["verify", *args, "--max-acceleration", "2"]) == 1
     assert "first failure:" in capsys.readouterr().out
 
 
 @pytest.mark.parametrize("args, needle", [
     (["solve", "--layout", "regular:4", "--pursuers", "1", "--speed", "1", "--max-acceleration", "-3"],
-     "max_acceleration"),
+     "--max-acceleration"),
     (["verify", "--layout", "regular:4", "--pursuers", "1", "--speed", "0.8", "--max-acceleration", "3",
-      "--max-jerk", "0"], "max_jerk"),
+      "--max-jerk", "0"], "--max-jerk"),
     (["curve", "--layout", "regular:4", "--pursuers", "1", "--accelerations", "3,x"], "accelerations"),
     (["curve", "--layout", "regular:4", "--pursuers", "1", "--accelerations", "3,-1"], "accelerations"),
 ])
