@@ -1,6 +1,6 @@
 """Error hierarchy: every error kpdyn raises on purpose derives from `KpdynError`."""
 
-__all__ = ["KpdynError", "InvalidInputError", "LayoutFileError"]
+__all__ = ["KpdynError", "InvalidInputError", "LayoutFileError", "CertificateFileError"]
 
 
 class KpdynError(Exception):
@@ -13,3 +13,7 @@ class InvalidInputError(KpdynError, ValueError):
 
 class LayoutFileError(InvalidInputError):
     """A points file is unreadable or malformed; the message names the file and the line."""
+
+
+class CertificateFileError(InvalidInputError):
+    """A saved certificate is unreadable or malformed; the message names the file and the field."""

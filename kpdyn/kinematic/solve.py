@@ -71,6 +71,12 @@ class Solution:
         lines.append("time: " + ", ".join(f"{k} {v:.3f} s" for k, v in self.timings.items()))
         return "\n".join(lines)
 
+    def to_json(self) -> str:
+        """The solution as the text of a certificate file (`kpdyn.persistence`, `kpdyn.save`)."""
+        from ..persistence import dumps
+
+        return dumps(self)
+
 
 def _greedy_assignment(starts, targets):
     return greedy_bottleneck(distance_matrix(starts, targets))

@@ -1,0 +1,184 @@
+"""The registry of evader-certificate kinds, and JSON helpers for their data.
+
+A certificate file stores an evader certificate as `{"kind": kind, "data": to_dict(c)}`. Each
+type registers its kind string with `register_certificate(kind, type, to_dict, from_dict)`,
+without touching `kpdyn.persistence`; `"angular"` is today's `EvaderCertificate`. For numpy
+data, `encode_array`/`decode_array` store raw little-endian bytes with dtype and shape, and
+`encode_bits`/`decode_bits` boolean arrays packed with `numpy.packbits`, both as base64;
+`field` reads one typed JSON value. Errors are `InvalidInputError`s naming the field; the
+reader adds the file and the path.
+"""
+
+from __future__ import annotations
+
+import base64
+import math
+from dataclasses import dataclass
+from typing import Callable
+
+import numpy as np
+
+from .errors import InvalidInputError
+from .kinematic.evader import EvaderCertificate
+
+__all__ = ["register_certificate", "certificate_kind", "certificate_to_dict", "from_dict_for", "field", "brief",
+           "is_json", "encode_array", "decode_array", "encode_bits", "decode_bits"]
+
+
+@dataclass(frozen=True)
+class _Codec:
+    kind: str
+    type: type
+    to_dict: Callable
+    from_dict: Callable
+
+
+_CODECS: dict[str, _Codec] = {}
+
+
+def register_certificate(kind: str, certificate_type: type, to_dict: Callable, from_dict: Callable) -> None:
+    """Teach `save`/`load` an evader-certificate type, stored as `{"kind": kind, "data": to_dict(c)}`.
+
+    `to_dict` returns JSON data (use `encode_array`/`encode_bits` for arrays); `from_dict` rebuilds
+    the certificate and raises `InvalidInputError` (or KeyError/TypeError/ValueError) naming the
+    field on malformed data (`field` helps). Registering a kind again replaces it.
+    """
+    if not isinstance(kind, str) or not kind:
+        raise InvalidInputError(f"kind must be a non-empty string, got {kind!r}")
+    if not isinstance(certificate_type, type):
+        raise InvalidInputError(f"certificate_type must be a class, got {certificate_type!r}")
+    if not (callable(to_dict) and callable(from_dict)):
+        raise InvalidInputError(f"to_dict and from_dict must be callables, got {to_dict!r}, {from_dict!r}")
+    _CODECS[kind] = _Codec(kind, certificate_type, to_dict, from_dict)
+
+
+def certificate_kind(certificate) -> str:
+    """The registered kind string of an evader certificate."""
+    for codec in _CODECS.values():
+        if type(certificate) is codec.type:
+            return codec.kind
+    raise InvalidInputError(f"evader_certificate of type {type(certificate).__name__} has no registered kind "
+                            f"(known: {sorted(_CODECS)}); see kpdyn.persistence.register_certificate")
+
+
+# --- JSON field and array helpers ------------------------------------------------------------------
+
+_TYPES = {"an integer": lambda v: isinstance(v, int) and not isinstance(v, bool),
+          "a number": lambda v: isinstance(v, (int, float)) and not isinstance(v, bool),
+          "a string": lambda v: isinstance(v, str), "a list": lambda v: isinstance(v, list),
+          "an object": lambda v: isinstance(v, dict), "a boolean": lambda v: isinstance(v, bool)}
+
+
+def is_json(kind: str, value) -> bool:
+    """Is `value` of the JSON `kind` ("an integer", "a number", ...; booleans are not numbers)?"""
+    return _TYPES[kind](value)
+
+
+def brief(value) -> str:
+    """`repr(value)`, cut to 60 characters for an error message."""
+    text = repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
+def field(data, key: str, kind: str, *, null: bool = False):
+    """`data[key]` checked to be `kind` ("an integer", "a number", "a string", "a list",
+    "an object", "a boolean"), or None when `null`; `InvalidInputError` naming `key` otherwise."""
+    if not isinstance(data, dict):
+        raise InvalidInputError(f"must be a JSON object, got {brief(data)}")
+    if key not in data:
+        raise InvalidInputError(f"{key} is missing")
+    value = data[key]
+    if value is None and null:
+        return None
+    if not _TYPES[kind](value):
+        raise InvalidInputError(f"{key} must be {kind}{' or null' if null else ''}, got {brief(value)}")
+    return value
+
+
+def encode_array(a) -> dict:
+    """A numeric numpy array as `{"dtype", "shape", "data"}` (little-endian raw bytes, base64)."""
+    a = np.asarray(a)
+    if a.dtype.kind not in "biuf":
+        raise InvalidInputError(f"array dtype must be boolean, integer or float, got {a.dtype}")
+    a = a.astype(a.dtype.newbyteorder("<"))  # tobytes() writes C order
+    return {"dtype": a.dtype.str, "shape": list(a.shape), "data": base64.b64encode(a.tobytes()).decode("ascii")}
+
+
+def _shape(data) -> tuple[int, ...]:
+    shape = field(data, "shape", "a list")
+    if not all(_TYPES["an integer"](s) and s >= 0 for s in shape):
+        raise InvalidInputError(f"shape must be a list of integers >= 0, got {brief(shape)}")
+    return tuple(shape)
+
+
+def _bytes(data, key: str) -> bytes:
+    try:
+        return base64.b64decode(field(data, key, "a string"), validate=True)
+    except ValueError:
+        raise InvalidInputError(f"{key} is not valid base64") from None
+
+
+def decode_array(data) -> np.ndarray:
+    """The read-only array of `encode_array`; checks dtype, shape and length."""
+    try:
+        dtype = np.dtype(field(data, "dtype", "a string"))
+    except TypeError:
+        raise InvalidInputError(f"dtype is not a numpy dtype: {brief(data['dtype'])}") from None
+    if dtype.kind not in "biuf":
+        raise InvalidInputError(f"dtype must be boolean, integer or float, got {dtype}")
+    shape, raw = _shape(data), _bytes(data, "data")
+    if len(raw) != math.prod(shape) * dtype.itemsize:
+        raise InvalidInputError(f"data holds {len(raw)} bytes, shape {list(shape)} of {dtype} needs "
+                                f"{math.prod(shape) * dtype.itemsize}")
+    return np.frombuffer(raw, dtype=dtype).reshape(shape)
+
+
+def encode_bits(a) -> dict:
+    """A boolean array as `{"shape", "bits"}`: `numpy.packbits` of its flattened values, base64."""
+    a = np.asarray(a)
+    if a.dtype != bool:
+        raise InvalidInputError(f"encode_bits needs a boolean array, got dtype {a.dtype}")
+    return {"shape": list(a.shape), "bits": base64.b64encode(np.packbits(a.ravel()).tobytes()).decode("ascii")}
+
+
+def decode_bits(data) -> np.ndarray:
+    """The read-only boolean array of `encode_bits`; checks shape and length."""
+    shape, raw = _shape(data), _bytes(data, "bits")
+    size = math.prod(shape)
+    if len(raw) != (size + 7) // 8:
+        raise InvalidInputError(f"bits holds {len(raw)} bytes, shape {list(shape)} needs {(size + 7) // 8}")
+    a = np.unpackbits(np.frombuffer(raw, dtype=np.uint8), count=size).astype(bool).reshape(shape)
+    a.setflags(write=False)
+    return a
+
+
+def certificate_to_dict(certificate) -> dict:
+    """`{"kind": kind, "data": to_dict(certificate)}` for a registered certificate type."""
+    kind = certificate_kind(certificate)
+    return {"kind": kind, "data": _CODECS[kind].to_dict(certificate)}
+
+
+def from_dict_for(kind: str) -> Callable:
+    """The `from_dict` registered for `kind`; `InvalidInputError` for an unknown kind."""
+    if kind not in _CODECS:
+        raise InvalidInputError(f"kind {kind!r} is not a registered evader certificate (known: {sorted(_CODECS)})")
+    return _CODECS[kind].from_dict
+
+
+def _angular_to_dict(c: EvaderCertificate) -> dict:
+    return {"pursuers": int(c.pursuers), "widths": [float(w) for w in c.widths], "speed_bound": float(c.speed_bound),
+            "reason": c.reason, "anchors": [int(a) for a in c.anchors]}
+
+
+def _angular_from_dict(data: dict) -> EvaderCertificate:
+    widths, anchors = field(data, "widths", "a list"), field(data, "anchors", "a list")
+    if not all(is_json("a number", w) for w in widths):
+        raise InvalidInputError(f"widths must be a list of numbers, got {brief(widths)}")
+    if not all(is_json("an integer", a) for a in anchors):
+        raise InvalidInputError(f"anchors must be a list of integers, got {brief(anchors)}")
+    return EvaderCertificate(field(data, "pursuers", "an integer"), tuple(float(w) for w in widths),
+                             float(field(data, "speed_bound", "a number")), field(data, "reason", "a string"),
+                             tuple(anchors))
+
+
+register_certificate("angular", EvaderCertificate, _angular_to_dict, _angular_from_dict)
