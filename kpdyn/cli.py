@@ -1,4 +1,4 @@
-"""The `kpdyn` command line: `solve`, `critical-speed`, `verify`, `curve`, `sweep` and `plot`."""
+"""The `kpdyn` command line: `solve`, `check`, `critical-speed`, `verify`, `curve`, `sweep` and `plot`."""
 
 from __future__ import annotations
 
@@ -36,6 +36,10 @@ def _parser() -> argparse.ArgumentParser:
                        help="acceleration bound of the pursuers (distance/time^2); omit for the kinematic game")
     s = sub.add_parser("solve", parents=[common, accel], help="verdict at one pursuer speed")
     s.add_argument("--speed", type=float, required=True, help="pursuer speed")
+    s.add_argument("--save", metavar="FILE", default=None, help="write the solution to a certificate file (JSON)")
+    h = sub.add_parser("check", help="re-verify a certificate file written by 'kpdyn solve --save'; exit 0 when "
+                       "it verifies, 1 when it fails, 2 on bad input")
+    h.add_argument("file", help="the certificate file")
     c = sub.add_parser("critical-speed", parents=[common, accel], help="bracket of the critical speed ratio")
     c.add_argument("--tol", type=float, default=1e-3, help="bracket resolution (default 1e-3)")
     c.add_argument("--scan", type=int, default=4,
@@ -93,6 +97,23 @@ def _study_command(args) -> int:
     return 0
 
 
+def _check_command(args) -> int:
+    from .persistence import read
+    from .recheck import recheck
+
+    doc = read(args.file)
+    g = doc.game
+    print(f"{doc.source}: {doc.kind}" + (f", outcome {doc.value.outcome}" if doc.kind == "solution" else "")
+          + f"; layout {g.layout.name or '(points)'}, {g.pursuers} pursuer(s), speed ratio k = {g.speed_ratio:.6g}, "
+          f"capture radius {g.capture_radius:g}"
+          + (f", max acceleration {doc.limits.max_acceleration:g}" if doc.limits is not None else ""))
+    report = recheck(doc)
+    for line in report.lines():
+        print(line)
+    print("verified" if report.ok else "NOT verified")
+    return 0 if report.ok else 1
+
+
 def _progress(k, sol):
     print(f"  probe k = {k:.6f}: {sol.outcome}", file=sys.stderr, flush=True)
 
@@ -119,7 +140,7 @@ _FLAGS = {"pursuers": "--pursuers", "pursuer_speed": "--speed", "evader_speed": 
 
 
 def _message(command: str, exc: Exception) -> str:
-    if command in ("sweep", "plot"):  # a study file names its own fields
+    if command in ("sweep", "plot", "check"):  # a file names its own fields
         return str(exc)
     flags = {**_FLAGS, "tol": "--slack"} if command == "verify" else _FLAGS
     match = re.match(r"(\w+)\b", str(exc))
@@ -133,13 +154,20 @@ def main(argv=None) -> int:
     try:
         if args.command in ("sweep", "plot"):
             return _study_command(args)
+        if args.command == "check":
+            return _check_command(args)
         layout = parse_layout(args.layout)
         limits = _limits(args)
         if args.command == "solve":
             from .verdicts import solve
 
             game = Game(layout, args.pursuers, args.speed, args.evader_speed, args.capture_radius)
-            print(solve(game, limits=limits, method=args.method).summary())
+            sol = solve(game, limits=limits, method=args.method)
+            print(sol.summary())
+            if args.save is not None:
+                from .persistence import save
+
+                print(f"saved: {save(sol, args.save)}")
             return 0
         if args.command == "verify":
             from .dynamic.verify import verify

@@ -1,0 +1,149 @@
+"""Re-verify a saved certificate (`kpdyn check FILE`) against the game it reports.
+
+Nothing in the file is trusted but the game, the limits and the cruise speed: a pursuer strategy
+is re-checked by the independent checker of its motion model (kinematic, or the dynamic one at the
+cruise speed it was certified in), an evader certificate is recomputed from the game. Evader
+certificate kinds other than `"angular"` plug in with `register_check`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable
+
+import numpy as np
+
+from .errors import InvalidInputError
+from .game import Game
+from .kinematic.solve import Solution
+from .persistence import Document, certificate_kind
+
+__all__ = ["Check", "RecheckReport", "recheck", "register_check"]
+
+
+@dataclass(frozen=True)
+class Check:
+    """One re-verification: `ok` and a one-line `detail`."""
+
+    name: str
+    ok: bool
+    detail: str
+
+    def __str__(self) -> str:
+        return f"{self.name}: {'ok' if self.ok else 'FAILED'}: {self.detail}"
+
+
+@dataclass(frozen=True)
+class RecheckReport:
+    """`ok` iff every check passes (and there is at least one)."""
+
+    source: str
+    checks: tuple[Check, ...]
+
+    @property
+    def ok(self) -> bool:
+        return bool(self.checks) and all(c.ok for c in self.checks)
+
+    def lines(self) -> list[str]:
+        """One line per check."""
+        return [str(c) for c in self.checks]
+
+
+_CHECKS: dict[str, Callable] = {}
+
+
+def register_check(kind: str, check: Callable) -> None:
+    """Re-verification of an evader-certificate kind: `check(game, certificate) -> [Check, ...]`."""
+    if not isinstance(kind, str) or not kind or not callable(check):
+        raise InvalidInputError(f"register_check needs a kind string and a callable, got {kind!r}, {check!r}")
+    _CHECKS[kind] = check
+
+
+def _strategy_checks(game: Game, limits, cruise_speed, strategy, claim_hub: bool) -> list[Check]:
+    if limits is None:
+        from .kinematic.checker import check_strategy
+
+        report = check_strategy(game, strategy)
+        where = f"kinematic game, pursuer speed {game.pursuer_speed:g}"
+    else:
+        from .dynamic.checker import check_strategy
+
+        cruise = game.pursuer_speed if cruise_speed is None else cruise_speed
+        report = check_strategy(game.with_speed(cruise), limits, strategy)
+        where = (f"dynamic game, max acceleration {limits.max_acceleration:g}, "
+                 + (f"at the cruise speed {cruise:g} (top speed {game.pursuer_speed:g})" if cruise != game.pursuer_speed
+                    else f"pursuer speed {game.pursuer_speed:g}"))
+    detail = f"{report.nodes_checked} nodes, {report.edges_checked} edges ({where})"
+    if not report.ok:
+        more = f" (+{len(report.violations) - 1} more)" if len(report.violations) > 1 else ""
+        detail = f"{report.violations[0]}{more} ({where})"
+    checks = [Check("strategy", report.ok, detail)]
+    if claim_hub:
+        checks.append(Check("hub", strategy.hub is not None,
+                            "a node configuration at every anchor: pursuers win from every start" if strategy.hub
+                            is not None else "the outcome 'pursuers' needs a hub, the strategy has none"))
+    return checks
+
+
+def _certificate_checks(game: Game, certificate) -> list[Check]:
+    kind = certificate_kind(certificate)
+    if kind not in _CHECKS:
+        return [Check("evader certificate", False, f"no re-verification registered for kind {kind!r}")]
+    return list(_CHECKS[kind](game, certificate))
+
+
+def _angular(game: Game, certificate) -> list[Check]:
+    from .kinematic.evader import evader_certificate
+
+    fresh = evader_certificate(game)
+    k = game.speed_ratio
+    if fresh is None:
+        return [Check("evader certificate", False, f"recomputed for the game, the angular argument does not prove an "
+                      f"evader win at k = {k:.6g}")]
+    same = (certificate.pursuers == fresh.pursuers and tuple(certificate.anchors) == tuple(fresh.anchors)
+            and len(certificate.widths) == len(fresh.widths)
+            and np.allclose(certificate.widths, fresh.widths, rtol=1e-12, atol=1e-12)
+            and np.isclose(certificate.speed_bound, fresh.speed_bound, rtol=1e-12, atol=1e-12))
+    return [Check("evader certificate", True, f"recomputed: evader wins for k < {fresh.speed_bound:.6g}, the game has "
+                  f"k = {k:.6g} ({fresh.reason})"),
+            Check("stored certificate", same, "matches the recomputed one" if same else
+                  f"differs from the recomputed one (speed bound {certificate.speed_bound!r} vs "
+                  f"{fresh.speed_bound!r}, anchors {list(certificate.anchors)} vs {list(fresh.anchors)})")]
+
+
+register_check("angular", _angular)
+
+
+def recheck(document: Document) -> RecheckReport:
+    """Re-verify what `document` (from `kpdyn.persistence.read`) claims, for its own game."""
+    if not isinstance(document, Document):
+        raise InvalidInputError(f"document must be a kpdyn.persistence.Document, got {type(document).__name__}")
+    game, value = document.game, document.value
+    if document.kind == "strategy":
+        checks = _strategy_checks(game, document.limits, document.cruise_speed, value, False)
+    elif document.kind == "evader-certificate":
+        checks = _certificate_checks(game, value)
+    else:
+        checks = _solution_checks(document, value)
+    return RecheckReport(document.source, tuple(checks))
+
+
+def _solution_checks(document: Document, sol: Solution) -> list[Check]:
+    game = document.game
+    if sol.outcome == "evader":
+        if sol.evader_certificate is None:
+            return [Check("evader certificate", False,
+                          "the outcome 'evader' needs an evader certificate, there is none")]
+        return _certificate_checks(game, sol.evader_certificate)
+    if sol.outcome == "undecided" and sol.strategy is not None and sol.check is not None and not sol.check.ok:
+        return [Check("outcome", True, "undecided: the strategy failed its check when solved, the file claims "
+                      "no win to re-verify")]
+    if sol.strategy is None:
+        if sol.outcome == "pursuers":
+            return [Check("strategy", False, "the outcome 'pursuers' needs a strategy, there is none")]
+        return [Check("outcome", True, "undecided, without a strategy: the file claims nothing to re-verify")]
+    checks = _strategy_checks(game, document.limits, document.cruise_speed, sol.strategy, sol.outcome == "pursuers")
+    if sol.outcome == "undecided" and checks[0].ok:
+        anchors = sorted({nd.anchor for nd in sol.strategy.nodes})
+        checks.append(Check("outcome", True, f"undecided: the strategy wins from its own nodes, at anchors {anchors}"))
+    return checks
