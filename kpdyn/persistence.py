@@ -31,7 +31,7 @@ from .kinematic.checker import CheckReport
 from .kinematic.solve import METHODS, OUTCOMES, Solution
 from .kinematic.strategy import Strategy, StrategyNode
 from .layout import Layout
-from .validation import pursuer_points
+from .validation import positive, pursuer_points
 
 __all__ = ["FORMAT", "VERSION", "KINDS", "Document", "save", "load", "read", "dumps", "loads",
            "register_certificate", "certificate_kind", "field", "encode_array", "decode_array", "encode_bits",
@@ -130,8 +130,13 @@ def dumps(obj, *, game: Game | None = None, limits=None, cruise_speed: float | N
             certificate_kind(obj)  # a clear error for an unknown type
         if not isinstance(game, Game):
             raise InvalidInputError(f"game must be the kpdyn.Game the {kind} certifies, got {type(game).__name__}")
+    if limits is not None:
+        from .dynamic.limits import Limits
+
+        if not isinstance(limits, Limits):
+            raise InvalidInputError(f"limits must be a kpdyn.dynamic.Limits or None, got {type(limits).__name__}")
     if cruise_speed is not None:
-        cruise_speed = float(cruise_speed)
+        cruise_speed = positive("cruise_speed", cruise_speed)
     doc = {"format": FORMAT, "version": VERSION, "kind": kind, "written_by": f"kpdyn {__version__}",
            "game": _game_dict(game), "limits": _limits_dict(limits), "cruise_speed": cruise_speed}
     if kind == "solution":

@@ -68,6 +68,9 @@ def _strategy_checks(game: Game, limits, cruise_speed, strategy, claim_hub: bool
     else:
         from .dynamic.checker import check_strategy
 
+        if limits.max_jerk is not None or limits.norm != "euclidean":  # the checker would not be sound
+            raise InvalidInputError(f"the dynamic checker models double integrators with a Euclidean bound: cannot "
+                                    f"re-check limits with max_jerk={limits.max_jerk!r}, norm={limits.norm!r}")
         cruise = game.pursuer_speed if cruise_speed is None else cruise_speed
         report = check_strategy(game.with_speed(cruise), limits, strategy)
         where = (f"dynamic game, max acceleration {limits.max_acceleration:g}, "

@@ -332,3 +332,11 @@ def test_loads_is_strict_json(square):
     text = square.to_json()
     assert "NaN" not in text and "Infinity" not in text
     assert loads(text).value.outcome == "pursuers"
+
+
+def test_limits_the_dynamic_checker_cannot_model_exit_2(dynamic, tmp_path, capsys):
+    path = kpdyn.save(dynamic.strategy, tmp_path / "box.json", game=dynamic.game, limits=Limits(1e4, norm="box"))
+    code, out = _check_cli(path, capsys)
+    assert code == 2 and "cannot re-check limits with max_jerk=None, norm='box'" in out.err
+    with pytest.raises(kpdyn.InvalidInputError, match="limits must be a kpdyn.dynamic.Limits or None"):
+        kpdyn.save(dynamic.strategy, tmp_path / "x.json", game=dynamic.game, limits=1e4)
