@@ -21,7 +21,11 @@ class Responses(Mapping):
     __slots__ = ("_items",)
 
     def __init__(self, items=()):
-        object.__setattr__(self, "_items", {int(t): int(z) for t, z in dict(items).items()})
+        try:
+            items = {int(t): int(z) for t, z in dict(items).items()}
+        except (TypeError, ValueError):
+            raise InvalidInputError(f"responses must map target anchors to node ids, got {items!r}") from None
+        object.__setattr__(self, "_items", items)
 
     def __getitem__(self, target):
         return self._items[target]
