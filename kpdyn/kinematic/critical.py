@@ -6,6 +6,7 @@ import math
 import time
 from dataclasses import dataclass, field
 
+from ..errors import InvalidInputError
 from ..game import Game
 from ..layout import Layout
 from ..validation import count, fraction
