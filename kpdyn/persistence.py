@@ -197,7 +197,7 @@ def _at(where: str, fn: Callable, *args, **kwargs):
 
 def _points(data, key: str, m: int) -> np.ndarray:
     value = field(data, key, "a list")
-    if not all(isinstance(row, list) and all(is_json("a number", x) for x in row) for row in value):
+    if not all(isinstance(row, list) and len(row) == 2 and all(is_json("a number", x) for x in row) for row in value):
         raise InvalidInputError(f"{key} must be a list of [x, y] number pairs, got {brief(value)}")
     a = pursuer_points(key, value, m) if m else np.array(value, dtype=float)
     a.setflags(write=False)
@@ -256,6 +256,7 @@ def _certificate(data):
     from_dict = from_dict_for(field(data, "kind", "a string"))
     return _at("data", from_dict, field(data, "data", "an object"))
 
+
 def _check(data) -> CheckReport | None:
     if data is None:
         return None
@@ -264,6 +265,12 @@ def _check(data) -> CheckReport | None:
         raise InvalidInputError("violations must be a list of strings")
     return CheckReport(field(data, "ok", "a boolean"), tuple(violations), field(data, "nodes_checked", "an integer"),
                        field(data, "edges_checked", "an integer"))
+
+
+def _timings(data: dict) -> dict:
+    if not all(is_json("a number", v) for v in data.values()):
+        raise _FieldError("", f"timings must map names to seconds, got {brief(data)}")
+    return dict(data)
 
 
 def _choice(data, key: str, choices) -> str:
@@ -305,7 +312,7 @@ def _document(data, source: str) -> Document:
             stats = {**stats, "cruise speed": cruise}
         value = Solution(game, _at("", _choice, data, "outcome", OUTCOMES), _at("", _choice, data, "method", METHODS),
                          strategy, certificate, _at("check", _check, top("check", "an object", null=True)),
-                         top("message", "a string"), dict(top("timings", "an object")), stats, limits)
+                         top("message", "a string"), _timings(top("timings", "an object")), stats, limits)
     return Document(kind, value, game, limits, cruise, source)
 
 
