@@ -1,11 +1,13 @@
-"""The `kpdyn` command line: `solve`, `critical-speed`, `verify`, `curve`, `sweep` and `plot`."""
+"""The `kpdyn` command line: `solve`, `check`, `critical-speed`, `verify`, `curve`, `sweep` and `plot`."""
 
 from __future__ import annotations
 
 import argparse
+import re
 import sys
 import time
 
+from . import __version__
 from .errors import InvalidInputError, KpdynError
 from .game import Game
 from .layout import parse_layout
@@ -21,6 +23,7 @@ class _Parser(argparse.ArgumentParser):
 
 def _parser() -> argparse.ArgumentParser:
     p = _Parser(prog="kpdyn", description="Certified keep-away pursuit-evasion verdicts.")
+    p.add_argument("--version", action="version", version=f"kpdyn {__version__}")
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
     common = _Parser(add_help=False)
     common.add_argument("--layout", required=True, help="regular:N or a file of 'x y' lines")
@@ -33,6 +36,10 @@ def _parser() -> argparse.ArgumentParser:
                        help="acceleration bound of the pursuers (distance/time^2); omit for the kinematic game")
     s = sub.add_parser("solve", parents=[common, accel], help="verdict at one pursuer speed")
     s.add_argument("--speed", type=float, required=True, help="pursuer speed")
+    s.add_argument("--save", metavar="FILE", default=None, help="write the solution to a certificate file (JSON)")
+    h = sub.add_parser("check", help="re-verify a certificate file written by 'kpdyn solve --save'; exit 0 when "
+                       "it verifies, 1 when it fails, 2 on bad input")
+    h.add_argument("file", help="the certificate file")
     c = sub.add_parser("critical-speed", parents=[common, accel], help="bracket of the critical speed ratio")
     c.add_argument("--tol", type=float, default=1e-3, help="bracket resolution (default 1e-3)")
     c.add_argument("--scan", type=int, default=4,
@@ -90,6 +97,23 @@ def _study_command(args) -> int:
     return 0
 
 
+def _check_command(args) -> int:
+    from .persistence import read
+    from .recheck import recheck
+
+    doc = read(args.file)
+    g = doc.game
+    print(f"{doc.source}: {doc.kind}" + (f", outcome {doc.value.outcome}" if doc.kind == "solution" else "")
+          + f"; layout {g.layout.name or '(points)'}, {g.pursuers} pursuer(s), speed ratio k = {g.speed_ratio:.6g}, "
+          f"capture radius {g.capture_radius:g}"
+          + (f", max acceleration {doc.limits.max_acceleration:g}" if doc.limits is not None else ""))
+    report = recheck(doc)
+    for line in report.lines():
+        print(line)
+    print("verified" if report.ok else "NOT verified")
+    return 0 if report.ok else 1
+
+
 def _progress(k, sol):
     print(f"  probe k = {k:.6f}: {sol.outcome}", file=sys.stderr, flush=True)
 
@@ -109,18 +133,41 @@ def _accelerations(text: str) -> list[float]:
         raise InvalidInputError(f"--accelerations must be comma-separated numbers, got {text!r}") from None
 
 
+# the API names fields (`pursuer_speed`); where the CLI is the caller, the message names the flag
+_FLAGS = {"pursuers": "--pursuers", "pursuer_speed": "--speed", "evader_speed": "--evader-speed",
+          "capture_radius": "--capture-radius", "max_acceleration": "--max-acceleration",
+          "max_jerk": "--max-jerk", "tol": "--tol", "scan": "--scan"}
+
+
+def _message(command: str, exc: Exception) -> str:
+    if command in ("sweep", "plot", "check"):  # a file names its own fields
+        return str(exc)
+    flags = {**_FLAGS, "tol": "--slack"} if command == "verify" else _FLAGS
+    match = re.match(r"(\w+)\b", str(exc))
+    if isinstance(exc, InvalidInputError) and match and match.group(1) in flags:
+        return flags[match.group(1)] + str(exc)[match.end():]
+    return str(exc)
+
+
 def main(argv=None) -> int:
     args = _parser().parse_args(argv)
     try:
         if args.command in ("sweep", "plot"):
             return _study_command(args)
+        if args.command == "check":
+            return _check_command(args)
         layout = parse_layout(args.layout)
         limits = _limits(args)
         if args.command == "solve":
             from .verdicts import solve
 
             game = Game(layout, args.pursuers, args.speed, args.evader_speed, args.capture_radius)
-            print(solve(game, limits=limits, method=args.method).summary())
+            sol = solve(game, limits=limits, method=args.method)
+            print(sol.summary())
+            if args.save is not None:
+                from .persistence import save
+
+                print(f"saved: {save(sol, args.save)}")
             return 0
         if args.command == "verify":
             from .dynamic.verify import verify
@@ -130,12 +177,13 @@ def main(argv=None) -> int:
             sol = solve(game, method=args.method, tol=args.slack)
             print(sol.summary())
             if sol.strategy is None or not sol.check.ok:
-                return 0
+                print("nothing to verify: the kinematic game has no checked strategy")
+                return 1
             report = verify(game, limits, sol.strategy)
             print(report.table())
             print(f"holds: {sum(h.ok for h in report.holds)} of {len(report.holds)} pass")
             print("every edge and hold passes" if report.ok else f"first failure: {report.first_failure}")
-            return 0
+            return 0 if report.ok else 1
         Game(layout, args.pursuers, 1.0, args.evader_speed, args.capture_radius)  # validate early
         start = time.perf_counter()
         options = dict(tol=args.tol, evader_speed=args.evader_speed, capture_radius=args.capture_radius,
@@ -159,7 +207,7 @@ def main(argv=None) -> int:
         print(f"time: {time.perf_counter() - start:.2f} s, {len(b.probes)} solves")
         return 0
     except KpdynError as exc:
-        print(f"kpdyn: error: {exc}", file=sys.stderr)
+        print(f"kpdyn: error: {_message(args.command, exc)}", file=sys.stderr)
         return 2
 
 

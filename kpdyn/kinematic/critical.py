@@ -6,9 +6,9 @@ import math
 import time
 from dataclasses import dataclass, field
 
-from ..errors import InvalidInputError
 from ..game import Game
 from ..layout import Layout
+from ..validation import count, fraction
 from .evader import evader_speed_bound
 from .evader_verdict import SPEED_CEILING, check_evader_method, grid_speed_bound, uses_grid
 from .solve import Solution, solve
@@ -58,10 +58,7 @@ def critical_speed(layout: Layout, pursuers: int, *, tol: float = 1e-3, evader_s
     safe set of cell side `h`, bisected to `tol` between the angular bound and `k* <= 1`;
     `"angular"`; `"grid"`: the grid alone).
     """
-    if not (isinstance(tol, (int, float)) and math.isfinite(tol) and tol > 0):
-        raise InvalidInputError(f"tol must be finite and > 0, got {tol!r}")
-    if not (isinstance(scan, int) and scan >= 0):
-        raise InvalidInputError(f"scan must be an integer >= 0, got {scan!r}")
+    tol, scan = fraction("tol", tol), count("scan", scan, 0)
     check_evader_method(evader)
     start = time.perf_counter()
     base = Game(layout, pursuers, 1.0 * evader_speed, evader_speed, capture_radius)

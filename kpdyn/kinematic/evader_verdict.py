@@ -12,7 +12,7 @@ from ..errors import InvalidInputError
 from ..game import Game
 from ..layout import Layout
 from .evader import evader_certificate
-from .safeset import MAX_GRID_PURSUERS, estimate_bytes, safe_set
+from .safeset import estimate_bytes, safe_set
 from .safeset_check import check_safe_set
 
 __all__ = ["EVADER_METHODS", "SPEED_CEILING", "check_evader_method", "uses_grid", "default_grid_h", "angular_certificate", "grid_certificate", "grid_speed_bound"]

@@ -13,8 +13,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import InvalidInputError
 from ..layout import Layout
+from ..validation import positive
 
 __all__ = ["CellGrid", "cell_grid"]
 
@@ -51,14 +51,7 @@ class CellGrid:
 
 def cell_grid(layout: Layout, h: float) -> CellGrid:
     """Cells of side `h` covering the bounding box of `layout`'s anchors, centred on it."""
-    if isinstance(h, (str, bool)):
-        raise InvalidInputError(f"h must be a number, got {h!r}")
-    try:
-        h = float(h)
-    except (TypeError, ValueError):
-        raise InvalidInputError(f"h must be a number, got {h!r}") from None
-    if not math.isfinite(h) or h <= 0:
-        raise InvalidInputError(f"h must be finite and > 0, got {h!r}")
+    h = positive("h", h)
     lo, hi = layout.anchors.min(axis=0), layout.anchors.max(axis=0)
     shape = tuple(max(1, math.ceil((hi[d] - lo[d]) / h - 1e-9)) for d in range(2))
     mid = 0.5 * (lo + hi)

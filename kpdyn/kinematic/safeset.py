@@ -21,7 +21,6 @@ evader waits, and leaves as soon as the pursuers enter a good state). With
 
 from __future__ import annotations
 
-import math
 import time
 from dataclasses import dataclass, field
 
@@ -30,6 +29,7 @@ from scipy import ndimage
 
 from ..errors import InvalidInputError
 from ..game import Game
+from ..validation import count
 from .grid import CellGrid, cell_grid
 from .regions import lane_set, paired_margins
 
@@ -109,8 +109,7 @@ def _check_inputs(game, h, max_iterations, memory_limit):
         raise InvalidInputError(f"pursuers must be <= {MAX_GRID_PURSUERS} for a grid certificate "
                                 f"(the state space grows as cells^m), got {game.pursuers}")
     grid = cell_grid(game.layout, h)
-    if isinstance(max_iterations, bool) or not isinstance(max_iterations, (int, np.integer)) or max_iterations < 1:
-        raise InvalidInputError(f"max_iterations must be an integer >= 1, got {max_iterations!r}")
+    count("max_iterations", max_iterations, 1)
     need = estimate_bytes(game, h)
     if need > memory_limit:
         raise InvalidInputError(f"h = {h:g} needs about {need / 2**30:.2f} GiB for {grid.cells ** game.pursuers:,} "

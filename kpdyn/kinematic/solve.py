@@ -9,6 +9,7 @@ import numpy as np
 
 from ..errors import InvalidInputError
 from ..game import Game
+from ..validation import count, fraction
 from .catalog import centre, formation_catalog
 from .checker import CheckReport, check_strategy
 from .evader import EvaderCertificate
@@ -71,6 +72,12 @@ class Solution:
         lines.append("time: " + ", ".join(f"{k} {v:.3f} s" for k, v in self.timings.items()))
         return "\n".join(lines)
 
+    def to_json(self) -> str:
+        """The solution as the text of a certificate file (`kpdyn.persistence`, `kpdyn.save`)."""
+        from ..persistence import dumps
+
+        return dumps(self)
+
 
 def _greedy_assignment(starts, targets):
     return greedy_bottleneck(distance_matrix(starts, targets))
@@ -124,6 +131,7 @@ def solve_with(game: Game, *, method: str, tol: float, max_rounds: int, lanes=No
     """
     if method not in METHODS:
         raise InvalidInputError(f"method must be one of {METHODS}, got {method!r}")
+    tol, max_rounds = fraction("tol", tol), count("max_rounds", max_rounds, 1)
     check_evader_method(evader)
     timings = {}
     t0 = time.perf_counter()
