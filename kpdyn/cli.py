@@ -34,13 +34,20 @@ def _parser() -> argparse.ArgumentParser:
     accel = _Parser(add_help=False)
     accel.add_argument("--max-acceleration", type=float, default=None,
                        help="acceleration bound of the pursuers (distance/time^2); omit for the kinematic game")
-    s = sub.add_parser("solve", parents=[common, accel], help="verdict at one pursuer speed")
+    evader = _Parser(add_help=False)
+    evader.add_argument("--evader", choices=["auto", "angular", "grid", "none"], default="auto",
+                        help="evader certificates: auto (angular, then the grid safe set for m = 1, or m = 2 "
+                             "with a capture radius), angular, grid (alone) or none")
+    evader.add_argument("--cell-size", type=float, default=None,
+                        help="cell side h of the grid safe set (distance units; default 0.25 %% of the layout "
+                             "diameter for one pursuer, 1.8 %% for two)")
+    s = sub.add_parser("solve", parents=[common, accel, evader], help="verdict at one pursuer speed")
     s.add_argument("--speed", type=float, required=True, help="pursuer speed")
     s.add_argument("--save", metavar="FILE", default=None, help="write the solution to a certificate file (JSON)")
     h = sub.add_parser("check", help="re-verify a certificate file written by 'kpdyn solve --save'; exit 0 when "
                        "it verifies, 1 when it fails, 2 on bad input")
     h.add_argument("file", help="the certificate file")
-    c = sub.add_parser("critical-speed", parents=[common, accel], help="bracket of the critical speed ratio")
+    c = sub.add_parser("critical-speed", parents=[common, accel, evader], help="bracket of the critical speed ratio")
     c.add_argument("--tol", type=float, default=1e-3, help="bracket resolution (default 1e-3)")
     c.add_argument("--scan", type=int, default=4,
                    help="probes below the bisected bracket, for wins a failed probe hid (default 4; 0: none)")
@@ -51,7 +58,7 @@ def _parser() -> argparse.ArgumentParser:
     v.add_argument("--max-jerk", type=float, default=None, help="jerk bound for the moves (distance/time^3)")
     v.add_argument("--slack", type=float, default=1e-3,
                    help="kinematic margin of the strategy, relative to the layout diameter (default 1e-3)")
-    k = sub.add_parser("curve", parents=[common], help="dynamic critical speed over accelerations")
+    k = sub.add_parser("curve", parents=[common, evader], help="dynamic critical speed over accelerations")
     k.add_argument("--accelerations", required=True, help="comma-separated list, e.g. 10,30,100,1e3")
     k.add_argument("--tol", type=float, default=1e-3, help="bracket resolution (default 1e-3)")
     w = sub.add_parser("sweep", help="run a study file (TOML) and write its results (netCDF)")
@@ -136,7 +143,7 @@ def _accelerations(text: str) -> list[float]:
 # the API names fields (`pursuer_speed`); where the CLI is the caller, the message names the flag
 _FLAGS = {"pursuers": "--pursuers", "pursuer_speed": "--speed", "evader_speed": "--evader-speed",
           "capture_radius": "--capture-radius", "max_acceleration": "--max-acceleration",
-          "max_jerk": "--max-jerk", "tol": "--tol", "scan": "--scan"}
+          "max_jerk": "--max-jerk", "tol": "--tol", "scan": "--scan", "h": "--cell-size"}
 
 
 def _message(command: str, exc: Exception) -> str:
@@ -162,7 +169,7 @@ def main(argv=None) -> int:
             from .verdicts import solve
 
             game = Game(layout, args.pursuers, args.speed, args.evader_speed, args.capture_radius)
-            sol = solve(game, limits=limits, method=args.method)
+            sol = solve(game, limits=limits, method=args.method, evader=args.evader, h=args.cell_size)
             print(sol.summary())
             if args.save is not None:
                 from .persistence import save
@@ -187,7 +194,7 @@ def main(argv=None) -> int:
         Game(layout, args.pursuers, 1.0, args.evader_speed, args.capture_radius)  # validate early
         start = time.perf_counter()
         options = dict(tol=args.tol, evader_speed=args.evader_speed, capture_radius=args.capture_radius,
-                       method=args.method)
+                       method=args.method, evader=args.evader, h=args.cell_size)
         if args.command == "curve":
             from .dynamic.curve import critical_speed_curve
 

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import base64
 import math
+import zlib
 from dataclasses import dataclass
 from typing import Callable
 
@@ -20,6 +21,8 @@ import numpy as np
 
 from .errors import InvalidInputError
 from .kinematic.evader import EvaderCertificate
+from .kinematic.grid import CellGrid
+from .kinematic.safeset import SafeSetCertificate
 
 __all__ = ["register_certificate", "certificate_kind", "certificate_to_dict", "from_dict_for", "field", "brief",
            "is_json", "encode_array", "decode_array", "encode_bits", "decode_bits"]
@@ -182,3 +185,40 @@ def _angular_from_dict(data: dict) -> EvaderCertificate:
 
 
 register_certificate("angular", EvaderCertificate, _angular_to_dict, _angular_from_dict)
+
+
+def _safe_set_to_dict(c: SafeSetCertificate) -> dict:
+    action = np.where(c.safe, c.action, -1).astype("<i1")
+    return {"pursuers": c.pursuers, "speed_ratio": c.speed_ratio, "capture_radius": c.capture_radius,
+            "evader_waits": c.evader_waits, "tol": c.tol, "iterations": c.iterations,
+            "grid": {"origin": list(c.grid.origin), "h": c.grid.h, "shape": list(c.grid.shape)},
+            "safe": encode_bits(c.safe),
+            "action": {"shape": list(action.shape),
+                       "zlib": base64.b64encode(zlib.compress(action.tobytes(), 6)).decode("ascii")}}
+
+
+def _safe_set_from_dict(data: dict) -> SafeSetCertificate:
+    grid_data = field(data, "grid", "an object")
+    origin = field(grid_data, "origin", "a list")
+    shape = field(grid_data, "shape", "a list")
+    if len(origin) != 2 or len(shape) != 2 or not all(_TYPES["an integer"](s) and s >= 1 for s in shape):
+        raise InvalidInputError(f"grid must have a 2-number origin and a 2-integer shape, got {brief(grid_data)}")
+    grid = CellGrid((float(origin[0]), float(origin[1])), field(grid_data, "h", "a number"), (shape[0], shape[1]))
+    safe = decode_bits(field(data, "safe", "an object"))
+    packed = field(data, "action", "an object")
+    try:
+        raw = zlib.decompress(base64.b64decode(field(packed, "zlib", "a string"), validate=True))
+    except (ValueError, zlib.error):
+        raise InvalidInputError("action.zlib is not valid base64 of zlib data") from None
+    action_shape = tuple(_shape(packed))
+    if len(raw) != math.prod(action_shape):
+        raise InvalidInputError(f"action holds {len(raw)} bytes, shape {list(action_shape)} needs "
+                                f"{math.prod(action_shape)}")
+    action = np.frombuffer(raw, dtype="<i1").reshape(action_shape).astype(np.int8)
+    return SafeSetCertificate(field(data, "pursuers", "an integer"), field(data, "speed_ratio", "a number"),
+                              field(data, "capture_radius", "a number"), field(data, "evader_waits", "a boolean"),
+                              grid, np.asarray(safe, bool), action, field(data, "tol", "a number"),
+                              field(data, "iterations", "an integer"))
+
+
+register_certificate("safe set", SafeSetCertificate, _safe_set_to_dict, _safe_set_from_dict)

@@ -117,6 +117,20 @@ def _angular(game: Game, certificate) -> list[Check]:
 register_check("angular", _angular)
 
 
+def _safe_set(game: Game, certificate) -> list[Check]:
+    from .kinematic.safeset_check import check_safe_set
+
+    report = check_safe_set(game, certificate)
+    if not report.ok:
+        return [Check("evader certificate", False, f"grid safe set: {report.violations[0]}")]
+    return [Check("evader certificate", True, f"grid safe set re-checked in the game (k = {game.speed_ratio:.6g}, "
+                  f"r = {game.capture_radius:g}): {report.states_checked:,} safe states at anchors "
+                  f"{list(certificate.anchors)}, h = {certificate.grid.h:g}")]
+
+
+register_check("safe set", _safe_set)
+
+
 def recheck(document: Document) -> RecheckReport:
     """Re-verify what `document` (from `kpdyn.persistence.read`) claims, for its own game."""
     if not isinstance(document, Document):

@@ -58,8 +58,11 @@ class SpeedCurve:
 
 def critical_speed_curve(layout: Layout, pursuers: int, accelerations, *, tol: float = 1e-3,
                          capture_radius: float = 0.02, evader_speed: float = 1.0, method: str = "general",
-                         progress=None) -> SpeedCurve:
+                         progress=None, evader: str = "auto", h: float | None = None) -> SpeedCurve:
     """Dynamic brackets of `k*` at each acceleration (distance / time^2) and the kinematic one.
+
+    `evader` and `h` choose the evader certificates (see `kpdyn.kinematic.critical_speed`); they
+    are kinematic, so one is computed for the kinematic bracket and reused at every acceleration.
 
     `progress(a, bracket)` is called after each acceleration (`a = inf`: the kinematic game).
     """
@@ -71,15 +74,15 @@ def critical_speed_curve(layout: Layout, pursuers: int, accelerations, *, tol: f
         raise InvalidInputError(f"accelerations must be a non-empty list of finite values > 0, got {accelerations!r}")
     start = time.perf_counter()
     options = dict(tol=tol, capture_radius=capture_radius, evader_speed=evader_speed, method=method)
+    kin = kinematic_critical_speed(layout, pursuers, evader=evader, h=h, **options)
+    if progress is not None:
+        progress(math.inf, kin)
     brackets = []
     for a in acc:
-        b = critical_speed(layout, pursuers, Limits(float(a)), **options)
+        b = critical_speed(layout, pursuers, Limits(float(a)), known_low=(kin.low, kin.low_certificate), **options)
         brackets.append(b)
         if progress is not None:
             progress(float(a), b)
-    kin = kinematic_critical_speed(layout, pursuers, **options)
-    if progress is not None:
-        progress(math.inf, kin)
     high = np.array([b.high for b in brackets])
     carried = np.zeros(len(acc), dtype=bool)
     best = None  # (high, solution) of the lowest certified high so far

@@ -41,7 +41,7 @@ class SpeedBracket:
 def critical_speed(layout: Layout, pursuers: int, *, tol: float = 1e-3, evader_speed: float = 1.0,
                    capture_radius: float = 0.0, method: str = "general", k_max: float = 2.0,
                    scan: int = 4, progress=None, solver=None, evader: str = "auto", h: float | None = None,
-                   **solve_options) -> SpeedBracket:
+                   known_low=None, **solve_options) -> SpeedBracket:
     """Bracket the critical speed ratio of `layout` with `pursuers` pursuers.
 
     `low` is the evader certificate's bound. `high` is found by probing upwards from `low`
@@ -56,7 +56,9 @@ def critical_speed(layout: Layout, pursuers: int, *, tol: float = 1e-3, evader_s
     `low` is the best evader certificate that `evader` allows (`"auto"`: the angular bound, then,
     where `kinematic.evader_verdict.uses_grid` says so, the largest speed ratio with a checked grid
     safe set of cell side `h`, bisected to `tol` between the angular bound and `k* <= 1`;
-    `"angular"`; `"grid"`: the grid alone).
+    `"angular"`; `"grid"`: the grid alone). `known_low = (k, certificate)` reuses an evader
+    certificate found earlier for the same layout, pursuers and capture radius (it holds for every
+    motion model no stronger than the kinematic pursuers) instead of searching again.
     """
     tol, scan = fraction("tol", tol), count("scan", scan, 0)
     check_evader_method(evader)
@@ -66,7 +68,9 @@ def critical_speed(layout: Layout, pursuers: int, *, tol: float = 1e-3, evader_s
     low = cert.speed_bound if evader in ("auto", "angular") else 0.0
     probes = []
     timings = {}
-    if uses_grid(evader, pursuers, capture_radius):
+    if known_low is not None:
+        low, cert = known_low
+    elif uses_grid(evader, pursuers, capture_radius):
         t = time.perf_counter()
         k_grid, grid_cert, grid_probes = grid_speed_bound(layout, pursuers, low=low, high=min(k_max, SPEED_CEILING),
                                                           tol=tol, evader_speed=evader_speed,
