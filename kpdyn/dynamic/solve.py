@@ -14,7 +14,9 @@ from ..errors import InvalidInputError
 from ..game import Game
 from ..kinematic.critical import SpeedBracket
 from ..kinematic.critical import critical_speed as _kinematic_critical_speed
-from ..kinematic.evader_verdict import angular_certificate, check_evader_method, grid_certificate
+from ..kinematic.evader_verdict import angular_certificate, check_evader_method, evader_low, grid_certificate
+from ..kinematic.evader_verdict import grid_speed_bound
+from .evader import dynamic_grid_certificate, uses_dynamic_grid
 from ..kinematic.solve import Solution, solve_with
 from ..layout import Layout
 from .checker import check_strategy
@@ -76,6 +78,8 @@ def solve(game: Game, limits: Limits, *, method: str = "general", tol: float = 1
         note = ""
         if cert is None:
             cert, note = grid_certificate(game, evader, h=h)
+        if cert is None:
+            cert, note = dynamic_grid_certificate(game, limits, evader)
         if cert is not None:
             return Solution(game, "evader", method, None, cert, None, cert.reason, limits=limits)
         return Solution(game, "undecided", method, None, None, None,
@@ -93,21 +97,46 @@ def solve(game: Game, limits: Limits, *, method: str = "general", tol: float = 1
             note = f"; the pursuers cruise at {cruise.pursuer_speed:.6g} (checked in that game)"
             return replace(sol, game=game, message=sol.message + note,
                            stats={**sol.stats, "cruise speed": cruise.pursuer_speed})
-    return replace(first, game=game)
+    cert, note = dynamic_grid_certificate(game, limits, evader)
+    if cert is not None:
+        return Solution(game, "evader", method, first.strategy, cert, first.check, cert.reason, first.timings,
+                        first.stats, limits)
+    return replace(first, game=game, message=first.message + (f"; {note}" if note else ""))
 
 
 def critical_speed(layout: Layout, pursuers: int, limits: Limits, **options) -> SpeedBracket:
     """Bracket the critical speed ratio with pursuers bounded by `limits`.
 
-    Options as `kpdyn.kinematic.critical_speed` (`tol`, `capture_radius`, `method`, `progress`...),
-    plus `cruise_ladder` (see `solve`).
+    Options as `kpdyn.kinematic.critical_speed` (`tol`, `capture_radius`, `method`, `progress`,
+    `evader`, `h`, `known_low`...), plus `cruise_ladder` (see `solve`).
     The acceleration bound is in distance / time^2, the same units as the layout and speeds.
+
+    `low` is the kinematic evader bound (valid here: bounded acceleration only weakens the
+    pursuers) or, for one pursuer where inertia matters (`kpdyn.dynamic.evader`), the largest speed
+    ratio with a checked position-velocity safe set, bisected to `max(tol, 0.01)` up to `k_max`.
     """
     limits = _limits(limits)
 
     ladder = options.pop("cruise_ladder", CRUISE_LADDER)
+    evader, h = options.get("evader", "auto"), options.get("h")
+    capture_radius, evader_speed = options.get("capture_radius", 0.0), options.get("evader_speed", 1.0)
+    tol, k_max = options.get("tol", 1e-3), options.get("k_max", 2.0)
+    known = options.pop("known_low", None)
+    if known is None:
+        low, cert, _, _ = evader_low(layout, pursuers, evader=evader, h=h, tol=tol, k_max=k_max,
+                                     evader_speed=evader_speed, capture_radius=capture_radius)
+        known = (low, cert)
+    probe_game = Game(layout, pursuers, max(known[0], tol) * evader_speed, evader_speed, capture_radius)
+    if uses_dynamic_grid(evader, probe_game, limits):
+        def certify(game):
+            return dynamic_grid_certificate(game, limits, "grid")
+
+        k, dyn_cert, _ = grid_speed_bound(layout, pursuers, low=known[0], high=k_max, tol=max(tol, 0.01),
+                                          evader_speed=evader_speed, capture_radius=capture_radius, certify=certify)
+        if dyn_cert is not None and k > known[0]:
+            known = (k, dyn_cert)
 
     def solver(game, **opts):  # the cruise ladder keeps the probes closer to monotone in k
         return solve(game, limits, cruise_ladder=ladder, **opts)
 
-    return _kinematic_critical_speed(layout, pursuers, solver=solver, **options)
+    return _kinematic_critical_speed(layout, pursuers, solver=solver, known_low=known, **options)

@@ -9,8 +9,7 @@ from dataclasses import dataclass, field
 from ..game import Game
 from ..layout import Layout
 from ..validation import count, fraction
-from .evader import evader_speed_bound
-from .evader_verdict import SPEED_CEILING, check_evader_method, grid_speed_bound, uses_grid
+from .evader_verdict import check_evader_method, evader_low
 from .solve import Solution, solve
 
 __all__ = ["SpeedBracket", "critical_speed"]
@@ -64,21 +63,15 @@ def critical_speed(layout: Layout, pursuers: int, *, tol: float = 1e-3, evader_s
     check_evader_method(evader)
     start = time.perf_counter()
     base = Game(layout, pursuers, 1.0 * evader_speed, evader_speed, capture_radius)
-    cert = evader_speed_bound(layout, pursuers, capture_radius)
-    low = cert.speed_bound if evader in ("auto", "angular") else 0.0
     probes = []
     timings = {}
     if known_low is not None:
         low, cert = known_low
-    elif uses_grid(evader, pursuers, capture_radius):
-        t = time.perf_counter()
-        k_grid, grid_cert, grid_probes = grid_speed_bound(layout, pursuers, low=low, high=min(k_max, SPEED_CEILING),
-                                                          tol=tol, evader_speed=evader_speed,
-                                                          capture_radius=capture_radius, h=h)
+    else:
+        low, cert, grid_probes, seconds = evader_low(layout, pursuers, evader=evader, h=h, tol=tol, k_max=k_max,
+                                                     evader_speed=evader_speed, capture_radius=capture_radius)
         probes.extend((k, outcome, 0.0) for k, outcome, _ in grid_probes)
-        timings["grid certificate"] = time.perf_counter() - t
-        if grid_cert is not None and k_grid > low:
-            low, cert = k_grid, grid_cert
+        timings["evader certificate"] = seconds
 
     def probe(k: float) -> Solution:
         t = time.perf_counter()

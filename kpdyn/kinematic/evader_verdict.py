@@ -1,9 +1,9 @@
 """The evader side of a verdict: the angular certificate, the grid safe set, or both.
 
 `evader` selects the certificates tried: `"angular"`, `"grid"` (the grid alone), `"none"`, or
-`"auto"`: the angular one, then the grid where it can add something at a modest cost: one
-pursuer, or two with a capture radius `r > 0` (which voids the angular argument). Every
-certificate returned re-checks against the game it reports: the grid one by `check_safe_set`.
+`"auto"`: the angular one, then the grid where it can add something at a modest cost (see
+`uses_grid`). Every certificate returned re-checks against the game it reports: the grid one by
+`check_safe_set`.
 """
 
 from __future__ import annotations
@@ -15,7 +15,7 @@ from .evader import evader_certificate
 from .safeset import estimate_bytes, safe_set
 from .safeset_check import check_safe_set
 
-__all__ = ["EVADER_METHODS", "SPEED_CEILING", "check_evader_method", "uses_grid", "default_grid_h", "angular_certificate", "grid_certificate", "grid_speed_bound"]
+__all__ = ["EVADER_METHODS", "SPEED_CEILING", "check_evader_method", "uses_grid", "evader_low", "default_grid_h", "angular_certificate", "grid_certificate", "grid_speed_bound"]
 
 EVADER_METHODS = ("auto", "angular", "grid", "none")
 _RELATIVE_H = {1: 0.0025, 2: 0.018}  # cell side / layout diameter: ~1 s (m = 1), ~10-60 s (m = 2)
@@ -31,11 +31,13 @@ def check_evader_method(evader) -> str:
     return evader
 
 
-def uses_grid(evader: str, pursuers: int, capture_radius: float) -> bool:
-    """Whether `evader` asks for the grid certificate in a game with these numbers."""
+def uses_grid(evader: str, pursuers: int, capture_radius: float, *, bracket: bool = False) -> bool:
+    """Whether `evader` asks for the grid certificate in a game with these numbers: `"grid"`
+    always; `"auto"` for one pursuer (about a second), and for a bracket (`bracket=True`, one
+    bisection) also for two pursuers with `r > 0`, where the angular argument is void."""
     if evader == "grid":
         return True
-    return evader == "auto" and (pursuers == 1 or (pursuers == 2 and capture_radius > 0))
+    return evader == "auto" and (pursuers == 1 or (bracket and pursuers == 2 and capture_radius > 0))
 
 
 def default_grid_h(layout: Layout, pursuers: int) -> float:
@@ -72,20 +74,23 @@ def grid_certificate(game: Game, evader: str, *, h=None, memory_limit: float = M
 
 def grid_speed_bound(layout: Layout, pursuers: int, *, low: float, high: float, tol: float,
                      evader_speed: float = 1.0, capture_radius: float = 0.0, h=None,
-                     memory_limit: float = MEMORY_LIMIT, progress=None):
+                     memory_limit: float = MEMORY_LIMIT, progress=None, certify=None):
     """Largest speed ratio in `(low, high]` found (by bisection to `tol`) at which a checked grid
     certificate exists: `(k, certificate, probes)`, or `(low, None, probes)`.
 
-    A certificate at `k` holds at every `k' <= k`; the bisection is a search, not a claim that
-    the grid fails above the `k` returned.
+    `certify(game) -> (certificate or None, message)` decides a probe (default: the kinematic
+    grid with cell side `h`). A certificate at `k` holds at every `k' <= k`; the bisection is a
+    search, not a claim that the grid fails above the `k` returned.
     """
+    if certify is None:
+        def certify(game):
+            return grid_certificate(game, "grid", h=h, memory_limit=memory_limit)
     probes = []
     best = None
     lo, hi = low, high
     while hi - lo > tol:
         k = 0.5 * (lo + hi)
-        game = Game(layout, pursuers, k * evader_speed, evader_speed, capture_radius)
-        cert, message = grid_certificate(game, "grid", h=h, memory_limit=memory_limit)
+        cert, message = certify(Game(layout, pursuers, k * evader_speed, evader_speed, capture_radius))
         probes.append((k, "evader" if cert is not None else "undecided", message))
         if progress is not None:
             progress(k, cert)
@@ -95,3 +100,26 @@ def grid_speed_bound(layout: Layout, pursuers: int, *, low: float, high: float, 
             hi = k
     return (lo, best, tuple(probes)) if best is not None else (low, None, tuple(probes))
 
+
+def evader_low(layout: Layout, pursuers: int, *, evader: str, h, tol: float, k_max: float,
+               evader_speed: float = 1.0, capture_radius: float = 0.0):
+    """The best kinematic evader bound `evader` allows: `(low, certificate, probes, seconds)`.
+
+    The angular bound first (`"auto"`, `"angular"`), then, where `uses_grid` says so, the grid
+    bisected between it and `min(k_max, SPEED_CEILING)`. `certificate` is the angular one when
+    the grid adds nothing.
+    """
+    import time
+
+    from .evader import evader_speed_bound
+
+    start = time.perf_counter()
+    cert = evader_speed_bound(layout, pursuers, capture_radius)
+    low = cert.speed_bound if evader in ("auto", "angular") else 0.0
+    probes = ()
+    if uses_grid(evader, pursuers, capture_radius, bracket=True):
+        k, grid_cert, probes = grid_speed_bound(layout, pursuers, low=low, high=min(k_max, SPEED_CEILING), tol=tol,
+                                                evader_speed=evader_speed, capture_radius=capture_radius, h=h)
+        if grid_cert is not None and k > low:
+            low, cert = k, grid_cert
+    return low, cert, probes, time.perf_counter() - start

@@ -112,8 +112,9 @@ def solve(game: Game, *, method: str = "general", tol: float = 1e-9, max_rounds:
     margin; `max_rounds` bounds the rank of the strategy.
 
     `evader` picks the evader certificates (`kinematic.evader_verdict`): `"auto"` tries the
-    angular one first and, when no pursuer win is certified and `m <= 2`, the grid safe set with
-    cell side `h` (distance units; default `default_grid_h`); `"angular"`, `"grid"` or `"none"`.
+    angular one first and, when no pursuer win is certified and `m = 1`, the grid safe set with
+    cell side `h` (distance units; default `default_grid_h`); `"grid"` (the grid alone, `m <= 2`),
+    `"angular"` or `"none"`.
     """
     if not isinstance(game, Game):
         raise InvalidInputError(f"game must be a kpdyn.Game, got {type(game).__name__}")

@@ -1,0 +1,57 @@
+"""Evader verdicts against acceleration-bounded pursuers: the position-velocity grid safe set.
+
+The kinematic certificates stay valid in the dynamic game (bounded acceleration only weakens the
+pursuers); this module adds the dynamic grid for one pursuer, which can certify evader wins
+above the kinematic critical speed, where inertia alone saves the evader. `evader="auto"` tries
+it when inertia matters at all (`a L_min / v_e^2 <= INERTIA_LIMIT`), `"grid"` always (m = 1).
+"""
+
+from __future__ import annotations
+
+from ..errors import InvalidInputError
+from ..game import Game
+from ..kinematic.evader_verdict import MEMORY_LIMIT
+from .limits import Limits
+from .safeset import dynamic_safe_set, estimate_dynamic_bytes
+from .safeset_check import check_dynamic_safe_set
+
+__all__ = ["INERTIA_LIMIT", "default_cells", "uses_dynamic_grid", "dynamic_grid_certificate"]
+
+INERTIA_LIMIT = 20.0  # a L_min / v_e^2 above which the dynamic grid is not tried in "auto"
+
+
+def default_cells(game: Game) -> tuple[float, float]:
+    """Default cell sides: positions 3.5 % of the layout diameter, velocities 15 % of the speed cap."""
+    return 0.035 * game.layout.scale, 0.15 * game.pursuer_speed
+
+
+def uses_dynamic_grid(evader: str, game: Game, limits: Limits) -> bool:
+    """Whether `evader` asks for the dynamic grid in this game."""
+    if game.pursuers != 1 or limits.norm != "euclidean" or evader not in ("auto", "grid"):
+        return False
+    inertia = limits.max_acceleration * game.layout.shortest_lane / game.evader_speed ** 2
+    return evader == "grid" or inertia <= INERTIA_LIMIT
+
+
+def dynamic_grid_certificate(game: Game, limits: Limits, evader: str, *, hx=None, hv=None,
+                             memory_limit: float = MEMORY_LIMIT):
+    """`(certificate or None, message)`: the dynamic grid safe set, re-checked by
+    `check_dynamic_safe_set`. With `evader="auto"` a grid over `memory_limit` gives None."""
+    if not uses_dynamic_grid(evader, game, limits):
+        return None, ""
+    dx, dv = default_cells(game)
+    hx, hv = hx or dx, hv or dv
+    if evader == "auto" and estimate_dynamic_bytes(game, hx, hv) > memory_limit:
+        return None, "dynamic grid skipped: over the memory limit"
+    try:
+        result = dynamic_safe_set(game, limits, hx=hx, hv=hv, memory_limit=memory_limit)
+    except InvalidInputError:
+        if evader == "grid":
+            raise
+        return None, "dynamic grid not applicable"
+    if not result.success:
+        return None, "dynamic grid: " + result.message
+    report = check_dynamic_safe_set(game, limits, result.certificate)
+    if not report.ok:
+        return None, f"dynamic grid safe set failed its independent check: {report.violations[0]}"
+    return result.certificate, result.message

@@ -1,0 +1,290 @@
+"""Grid safe sets over positions and velocities: evader wins against one acceleration-bounded pursuer.
+
+The pursuer is a double integrator, `|x''| <= a`, `|x'| <= v` (Euclidean). A state is
+`(s, X, W)`: the evader resting at anchor `s`, the pursuer's position in cell `X` (side `hx`) and
+its velocity in cell `W` (side `hv`, cells meeting the disc `|w| <= v`), or the *far* state: a
+position outside every cell. The position cells cover the anchors' bounding box grown by
+`r + v T_max`, so a far pursuer can neither block a pass nor capture. Every test favours the
+pursuer (docs/evader-certificates.md, "the dynamic grid"):
+
+- reach in time `tau` from `(x, w)`: `Disc(x + w tau, a tau^2/2)` intersected with `Disc(x, v tau)`;
+- a cell frees lane `l` if `max(|b - c - c_w tau| - rho_x - rho_w tau - a tau^2/2,
+  |b - c| - rho_x - v tau) > r` at every `tau` in `[0, T]`: checked on `samples + 1` times with
+  the Lipschitz margin `(v_e + max(|c_w| + rho_w + a T, v)) delta / 2`;
+- arrival after a pass of time `T`: velocity within `a T` of the cell (set distance), position
+  within `a T^2/2 + rho_w T` of the cell moved by `c_w T` (the 2x2 block of cells holding it)
+  and within `v T` of the cell, or far;
+- while the evader waits: any path of cells sharing a point (positions and velocities), with
+  the far state next to every border cell.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy import ndimage
+
+from ..errors import InvalidInputError
+from ..game import Game
+from ..kinematic.grid import CellGrid
+from ..kinematic.regions import lane_set, paired_margins
+from ..validation import count, positive
+from .limits import Limits
+
+__all__ = ["DynamicSafeSetCertificate", "DynamicSafeSetResult", "dynamic_safe_set", "dynamic_grids",
+           "estimate_dynamic_bytes"]
+
+
+@dataclass(frozen=True, eq=False)
+class DynamicSafeSetCertificate:
+    """The evader wins from every safe state against one pursuer with at most `max_acceleration`
+    and `speed_ratio * v_e`. `safe[s]` `(NX, NY, NV, NV)`, `action[s]` (target anchor or -1 to
+    wait), `far_safe[s]` and `far_action[s]` for the far state; `valid_velocity` marks velocity
+    cells meeting the speed disc."""
+
+    speed_ratio: float
+    capture_radius: float
+    max_acceleration: float
+    positions: CellGrid
+    velocities: CellGrid
+    valid_velocity: np.ndarray
+    safe: np.ndarray
+    action: np.ndarray
+    far_safe: np.ndarray
+    far_action: np.ndarray
+    samples: int
+    tol: float
+    iterations: int
+    pursuers: int = 1
+    evader_waits: bool = True
+    kind: str = "dynamic safe set"
+
+    @property
+    def anchors(self) -> tuple[int, ...]:
+        return tuple(int(s) for s in range(len(self.safe)) if self.safe[s].any() or self.far_safe[s])
+
+    @property
+    def speed_bound(self) -> float:
+        return self.speed_ratio
+
+    @property
+    def safe_fraction(self) -> float:
+        valid = np.broadcast_to(self.valid_velocity, self.safe.shape[1:])
+        return float(self.safe[:, valid].mean()) if valid.any() else 0.0
+
+    @property
+    def reason(self) -> str:
+        return (f"dynamic grid safe set (hx = {self.positions.h:g}, hv = {self.velocities.h:g}, a = "
+                f"{self.max_acceleration:g}): the evader waits or passes and is never caught from "
+                f"{100 * self.safe_fraction:.1f} % of the position-velocity states, at anchors {list(self.anchors)}, "
+                f"for every k <= {self.speed_ratio:.6g} and acceleration <= {self.max_acceleration:g}")
+
+
+@dataclass(frozen=True, eq=False)
+class DynamicSafeSetResult:
+    success: bool
+    message: str
+    certificate: DynamicSafeSetCertificate | None
+    iterations: int
+    timings: dict = field(default_factory=dict)
+
+
+def dynamic_grids(game: Game, hx: float, hv: float) -> tuple[CellGrid, CellGrid, np.ndarray]:
+    """Position cells over the anchors' box grown by `r + v T_max`, velocity cells over the speed
+    disc, and the mask of velocity cells meeting the disc."""
+    hx, hv = positive("hx", hx), positive("hv", hv)
+    p = game.layout.anchors
+    v = game.pursuer_speed
+    grow = game.capture_radius + v * game.layout.scale / game.evader_speed + hx
+    lo, hi = p.min(axis=0) - grow, p.max(axis=0) + grow
+    shape = tuple(int(math.ceil((hi[d] - lo[d]) / hx)) for d in range(2))
+    positions = CellGrid((float(lo[0]), float(lo[1])), hx, shape)
+    nv = int(math.ceil(2 * v / hv))
+    velocities = CellGrid((-0.5 * nv * hv, -0.5 * nv * hv), hv, (nv, nv))
+    valid = velocities.distance_to_point((0.0, 0.0)) <= v
+    return positions, velocities, valid
+
+
+def estimate_dynamic_bytes(game: Game, hx: float, hv: float) -> int:
+    positions, velocities, _ = dynamic_grids(game, hx, hv)
+    n = game.layout.n
+    states = positions.cells * velocities.cells
+    return int(states * (2 * n + n * (n - 1) + 40) + 64 * 2**20)
+
+
+def _free_masks(game: Game, limits: Limits, positions, velocities, valid, samples, eps) -> np.ndarray:
+    """`(L, NX, NY, NV, NV)`: states all of whose points free lane `l` (see the module docstring)."""
+    from ._safeset_kernels import free_states
+
+    lanes = lane_set(game)
+    centres = positions.centres()
+    wc = velocities.centres()
+    rho_x, rho_w = positions.half_diagonal, velocities.half_diagonal
+    v, ve, a, r = game.pursuer_speed, game.evader_speed, limits.max_acceleration, game.capture_radius
+    out = np.ones((len(lanes),) + positions.shape + velocities.shape, bool)
+    for l in range(len(lanes)):
+        # the speed cap alone frees the cells outside the kinematic region grown by rho_x
+        kin_free = paired_margins(lanes, [l], centres[:, :, None, :])[..., 0] + rho_x < -eps
+        T = lanes.lengths[l] / ve
+        free_states(centres[..., 0], centres[..., 1], wc[..., 0], wc[..., 1], valid, kin_free,
+                    float(lanes.starts[l][0]), float(lanes.starts[l][1]), float(lanes.directions[l][0] * ve),
+                    float(lanes.directions[l][1] * ve), T, r, rho_x, rho_w, a, v, ve, int(samples), eps, out[l])
+    return out
+
+
+def _velocity_reach(safe: np.ndarray, radius_cells: float, valid: np.ndarray) -> np.ndarray:
+    """States from which every velocity cell within set distance `radius_cells` is safe (same
+    position); invalid velocity cells are no states."""
+    unsafe = ~safe & valid
+    nx, ny, nv, _ = safe.shape
+    out = np.ones(safe.shape, bool)
+    work = unsafe.reshape(nx * ny, nv, nv)
+    flat = out.reshape(nx * ny, nv, nv)
+    for i in np.flatnonzero(work.any(axis=(1, 2))):
+        grown = ndimage.maximum_filter(work[i], size=3, mode="constant", cval=False)
+        flat[i] = ndimage.distance_transform_edt(~grown) > radius_cells
+    return out
+
+
+def _position_reach(s1: np.ndarray, far_safe: bool, drift_radius: float, cap_radius: float, shifts: np.ndarray,
+                    pad: int) -> np.ndarray:
+    """`E[X, W]`: every position cell the pursuer may end in is safe in `s1[:, :, W]`; positions
+    off the grid are the far state. The end lies within `drift_radius` (cells) of the 2x2 block at
+    `X + shifts[W]` *and* within `cap_radius` of `X` (the speed cap); safety of either set
+    implies safety of their intersection."""
+    nx, ny, nv, _ = s1.shape
+    out = np.empty(s1.shape, bool)
+    base = np.full((nx + 2 * pad, ny + 2 * pad), far_safe)
+    inner = (slice(pad, pad + nx), slice(pad, pad + ny))
+    for p in range(nv):
+        for q in range(nv):
+            base[inner] = s1[:, :, p, q]
+            if base.all():
+                out[:, :, p, q] = True
+                continue
+            grown = ndimage.maximum_filter(~base, size=3, mode="constant", cval=not far_safe)
+            dist = ndimage.distance_transform_edt(~grown)
+            ok = dist > drift_radius
+            i0, j0 = pad + shifts[p, q, 0], pad + shifts[p, q, 1]
+            block = ok[i0:i0 + nx, j0:j0 + ny] & ok[i0 + 1:i0 + 1 + nx, j0:j0 + ny]
+            block &= ok[i0:i0 + nx, j0 + 1:j0 + 1 + ny] & ok[i0 + 1:i0 + 1 + nx, j0 + 1:j0 + 1 + ny]
+            out[:, :, p, q] = block | (dist[inner] > cap_radius)
+    return out
+
+
+def dynamic_safe_set(game: Game, limits: Limits, *, hx: float = 0.05, hv: float = 0.1, samples: int = 128,
+                     tol: float = 1e-9, max_iterations: int = 500, memory_limit: float = 4 * 2**30,
+                     progress=None) -> DynamicSafeSetResult:
+    """The greatest pursuer-favourable safe set against one double-integrator pursuer.
+
+    `hx`, `hv`: cell sides for positions (distance) and velocities (distance / time); `samples`:
+    time samples per pass for the free test. Memory is estimated first and a grid above
+    `memory_limit` bytes is refused. A certificate only if the iteration converged and some state
+    is safe.
+    """
+    if not isinstance(game, Game):
+        raise InvalidInputError(f"game must be a kpdyn.Game, got {type(game).__name__}")
+    if not isinstance(limits, Limits):
+        raise InvalidInputError(f"limits must be a kpdyn.dynamic.Limits, got {type(limits).__name__}")
+    if game.pursuers != 1:
+        raise InvalidInputError(f"pursuers must be 1 for a dynamic grid certificate, got {game.pursuers}")
+    if limits.norm != "euclidean":
+        raise InvalidInputError(f"the dynamic grid certificate uses the Euclidean norm, got limits.norm={limits.norm!r}")
+    count("samples", samples, 8)
+    count("max_iterations", max_iterations, 1)
+    need = estimate_dynamic_bytes(game, hx, hv)
+    if need > memory_limit:
+        raise InvalidInputError(f"hx = {hx:g}, hv = {hv:g} need about {need / 2**30:.2f} GiB (memory_limit "
+                                f"{memory_limit / 2**30:.2f} GiB); use larger cells")
+    start = time.perf_counter()
+    positions, velocities, valid = dynamic_grids(game, hx, hv)
+    n, a, v, ve = game.layout.n, limits.max_acceleration, game.pursuer_speed, game.evader_speed
+    eps = tol * game.layout.scale
+    lanes = lane_set(game)
+    free = _free_masks(game, limits, positions, velocities, valid, samples, eps)
+    shape = positions.shape + velocities.shape
+    capture = np.stack([np.broadcast_to((positions.distance_to_point(p) <= game.capture_radius + eps)[:, :, None, None],
+                                        shape) for p in game.layout.anchors])
+    valid4 = np.broadcast_to(valid[None, None], shape)
+    safe = ~capture & valid4
+    far_safe = np.ones(n, bool)
+    action = np.full((n,) + shape, -1, np.int8)
+    far_action = np.full(n, -1, np.int8)
+    wc = velocities.centres()
+    timings = {"geometry": time.perf_counter() - start, "reach": 0.0, "closure": 0.0}
+    # per lane: reach radii in cells and the integer part of the drift c_w T / hx
+    T = lanes.lengths / ve
+    pad = int(math.ceil((v + velocities.half_diagonal) * T.max() / hx)) + 3  # holds every drifted block
+    reach_cache: dict = {}
+    border = np.zeros((positions.shape[0] + 2, positions.shape[1] + 2), bool)
+    border[[0, -1], :] = border[:, [0, -1]] = True
+    structure = np.ones((3, 3, 3, 3), bool)
+
+    def arrival(l):
+        t = int(lanes.targets[l])
+        key = (t, round(float(T[l]), 12))
+        if key not in reach_cache:
+            s1 = _velocity_reach(safe[t], (a * T[l] + eps) / velocities.h, valid)
+            shifts = np.floor(wc * T[l] / hx).astype(int)
+            drift = (a * T[l] ** 2 / 2 + velocities.half_diagonal * T[l] + eps) / hx
+            grid_ok = _position_reach(s1, bool(far_safe[t]), drift, (v * T[l] + eps) / hx, shifts, pad)
+            # the far state: after T it is far, or within v T of the grid's outside, any velocity
+            band = ndimage.distance_transform_edt(np.pad(np.ones(positions.shape, bool), 1)) <= v * T[l] / hx + 1
+            band = band[1:-1, 1:-1]
+            far_ok = bool(far_safe[t]) and bool(safe[t][band][:, valid].all())
+            reach_cache[key] = (grid_ok, far_ok)
+        return reach_cache[key]
+
+    for sweep in range(1, max_iterations + 1):
+        changed = 0
+        for s in range(n):
+            t0 = time.perf_counter()
+            good = np.zeros(shape, bool)
+            act = np.full(shape, -1, np.int8)
+            far_good, far_act = False, -1
+            for l in np.flatnonzero(lanes.sources == s):
+                grid_ok, far_ok = arrival(l)
+                ok = free[l] & grid_ok & ~good
+                act[ok] = lanes.targets[l]
+                good |= ok
+                if far_ok and not far_good:
+                    far_good, far_act = True, int(lanes.targets[l])
+            good &= ~capture[s]
+            t1 = time.perf_counter()
+            bad = ~good & valid4
+            padded = np.zeros((shape[0] + 2, shape[1] + 2) + velocities.shape, bool)
+            padded[1:-1, 1:-1] = bad
+            if not far_good:  # the far state, next to every border cell
+                padded[border] = valid
+            labels, _ = ndimage.label(padded, structure=structure)
+            caught = np.unique(labels[1:-1, 1:-1][capture[s] & bad])
+            caught = caught[caught > 0]
+            lost_grid = np.isin(labels[1:-1, 1:-1], caught) & bad
+            new = valid4 & ~lost_grid
+            new_far = far_good or not np.isin(labels[border], caught).any()
+            timings["reach"] += t1 - t0
+            timings["closure"] += time.perf_counter() - t1
+            lost = int(np.count_nonzero(safe[s] & ~new)) + int(far_safe[s] and not new_far)
+            if lost:
+                changed += lost
+                safe[s] &= new
+                far_safe[s] = far_safe[s] and new_far
+                reach_cache = {key: value for key, value in reach_cache.items() if key[0] != s}
+            action[s] = np.where(safe[s], act, -1)
+            far_action[s] = far_act if far_safe[s] else -1
+        if progress is not None:
+            progress(sweep, changed)
+        if changed == 0:
+            break
+    else:
+        return DynamicSafeSetResult(False, f"no fixed point within max_iterations = {max_iterations} sweeps; no "
+                                    "certificate", None, max_iterations, timings)
+    timings["total"] = time.perf_counter() - start
+    if not safe.any() and not far_safe.any():
+        return DynamicSafeSetResult(False, f"the safe set is empty on this grid ({sweep} sweeps)", None, sweep, timings)
+    cert = DynamicSafeSetCertificate(game.speed_ratio, game.capture_radius, a, positions, velocities, valid, safe,
+                                     action, far_safe, far_action, int(samples), tol, sweep)
+    return DynamicSafeSetResult(True, cert.reason, cert, sweep, timings)

@@ -1,0 +1,155 @@
+"""The position-velocity safe set: reach over-approximation, the checker, verdicts, a play-out."""
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+from scipy import ndimage
+
+import kpdyn
+from kpdyn.dynamic import Limits
+from kpdyn.dynamic.safeset import dynamic_safe_set
+from kpdyn.dynamic.safeset_check import check_dynamic_safe_set
+from kpdyn.errors import InvalidInputError
+
+SQUARE = kpdyn.regular_polygon(4)
+
+
+def _integrate(x, w, a, v, T, rng, dt=1e-3):
+    """A random admissible double-integrator path: piecewise-constant controls, |u| <= a, and
+    the control turned against the velocity when the speed would exceed v."""
+    xs, ws = [x.copy()], [w.copy()]
+    u = np.zeros(2)
+    for i in range(int(T / dt)):
+        if i % 50 == 0:
+            angle = rng.uniform(0, 2 * np.pi)
+            u = a * rng.uniform(0.5, 1.0) * np.array([math.cos(angle), math.sin(angle)])
+        w_next = w + u * dt
+        if np.linalg.norm(w_next) > v:  # brake along the velocity instead (still |u| <= a)
+            w_next = w - a * dt * w / max(np.linalg.norm(w), 1e-12)
+        x = x + 0.5 * (w + w_next) * dt
+        w = w_next
+        xs.append(x.copy())
+        ws.append(w.copy())
+    return np.array(xs), np.array(ws)
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_reach_over_approximation_holds_along_admissible_paths(seed):
+    rng = np.random.default_rng(seed)
+    a, v, dt = rng.uniform(0.2, 3.0), rng.uniform(0.3, 2.0), 1e-3
+    x0 = rng.uniform(-1, 1, 2)
+    w0 = rng.uniform(-1, 1, 2)
+    w0 *= min(1.0, 0.99 * v / np.linalg.norm(w0))
+    xs, ws = _integrate(x0, w0, a, v, 2.0, rng, dt)
+    tau = dt * np.arange(len(xs))
+    slack = 1e-9 + 2 * a * dt * dt
+    assert (np.linalg.norm(xs - x0 - w0 * tau[:, None], axis=1) <= 0.5 * a * tau ** 2 + slack + a * dt * tau).all()
+    assert (np.linalg.norm(xs - x0, axis=1) <= v * tau + slack).all()
+    assert (np.linalg.norm(ws - w0, axis=1) <= a * tau + slack).all()
+
+
+def test_full_acceleration_from_rest_reaches_the_boundary():
+    # closed form: constant |u| = a from rest covers exactly a tau^2 / 2 (the bound is tight)
+    a, tau = 0.7, 1.3
+    assert 0.5 * a * tau ** 2 == pytest.approx(np.linalg.norm(0.5 * np.array([a, 0.0]) * tau ** 2))
+
+
+@pytest.fixture(scope="module")
+def certificate():
+    game = kpdyn.Game(SQUARE, 1, 0.65, capture_radius=0.05)
+    limits = Limits(0.25)
+    result = dynamic_safe_set(game, limits, hx=0.1, hv=0.2)
+    assert result.success
+    return game, limits, result.certificate
+
+
+def test_inertia_saves_the_evader_above_the_kinematic_critical_speed(certificate):
+    game, limits, cert = certificate
+    assert kpdyn.solve(game, evader="none").outcome == "pursuers"  # kinematically the pursuers win
+    assert check_dynamic_safe_set(game, limits, cert).ok
+    sol = kpdyn.solve(game, limits=limits)
+    assert sol.outcome == "evader" and sol.evader_certificate.kind == "dynamic safe set"
+
+
+def test_checker_holds_for_weaker_pursuers_only(certificate):
+    game, limits, cert = certificate
+    assert check_dynamic_safe_set(game.with_speed(0.5), Limits(0.1), cert).ok
+    assert not check_dynamic_safe_set(game, Limits(25.0), cert, max_reports=1).ok
+
+
+@pytest.mark.parametrize("how", ["wait", "pass"])
+def test_checker_rejects_an_unsafe_state_marked_safe(certificate, how):
+    game, limits, cert = certificate
+    valid = cert.valid_velocity[None, None]
+    rejected = 0
+    for s in (0, 2):
+        border = np.argwhere(ndimage.maximum_filter(cert.safe[s], size=3) & ~cert.safe[s] & valid)
+        for idx in border[:: max(1, len(border) // 2)][:2]:
+            safe, action = cert.safe.copy(), cert.action.copy()
+            safe[(s, *idx)] = True
+            action[(s, *idx)] = -1 if how == "wait" else (s + 1) % 4
+            bad = dataclasses.replace(cert, safe=safe, action=action)
+            assert not check_dynamic_safe_set(game, limits, bad, max_reports=1).ok
+            rejected += 1
+    assert rejected > 0
+
+
+def test_evader_strategy_survives_a_double_integrator_chaser(certificate):
+    """Continuous-time play (small steps): the pursuer steers at full acceleration towards the
+    ball (resting or flying) under its speed cap; the evader follows the certificate."""
+    game, limits, cert = certificate
+    p = game.layout.anchors
+    P, V = cert.positions, cert.velocities
+    a, v, r, dt = limits.max_acceleration, game.pursuer_speed, game.capture_radius, 4e-3
+
+    ox, oy, hx, nx, ny = P.origin[0], P.origin[1], P.h, P.shape[0], P.shape[1]
+    vx0, hv, nv = V.origin[0], V.h, V.shape[0]
+
+    def state(x, y, wx, wy):
+        i, j = int(math.floor((x - ox) / hx)), int(math.floor((y - oy) / hx))
+        if not (0 <= i < nx and 0 <= j < ny):
+            return None
+        p_, q_ = (min(max(int(math.floor((c - vx0) / hv)), 0), nv - 1) for c in (wx, wy))
+        return i, j, p_, q_
+
+    def step(x, y, wx, wy, gx, gy):
+        dx, dy = gx - x - 0.5 * wx, gy - y - 0.5 * wy  # lead the target a little
+        d = max(math.hypot(dx, dy), 1e-12)
+        wx, wy = wx + a * dx / d * dt, wy + a * dy / d * dt
+        speed = math.hypot(wx, wy)
+        if speed > v:
+            wx, wy = wx * v / speed, wy * v / speed
+        return x + wx * dt, y + wy * dt, wx, wy
+
+    pts = p.tolist()
+    s, (x, y, wx, wy), passes = 0, (0.2, -0.9, 0.0, 0.3), 0
+    for _ in range(12000):
+        cell = state(x, y, wx, wy)
+        assert cert.far_safe[s] if cell is None else cert.safe[(s, *cell)]
+        t = int(cert.far_action[s] if cell is None else cert.action[(s, *cell)])
+        if t < 0:
+            x, y, wx, wy = step(x, y, wx, wy, *pts[s])
+            assert math.hypot(x - pts[s][0], y - pts[s][1]) > r
+            continue
+        T = game.pass_time(s, t)
+        for i in range(1, int(T / dt) + 1):
+            f = i * dt / T
+            bx, by = pts[s][0] + f * (pts[t][0] - pts[s][0]), pts[s][1] + f * (pts[t][1] - pts[s][1])
+            x, y, wx, wy = step(x, y, wx, wy, bx, by)
+            assert math.hypot(x - bx, y - by) > r
+        s, passes = t, passes + 1
+    assert passes >= 3
+
+
+def test_bad_inputs_are_one_line_errors():
+    game = kpdyn.Game(SQUARE, 1, 0.6, capture_radius=0.05)
+    with pytest.raises(InvalidInputError, match="hx must be"):
+        dynamic_safe_set(game, Limits(1.0), hx=0.0)
+    with pytest.raises(InvalidInputError, match="pursuers must be 1"):
+        dynamic_safe_set(kpdyn.Game(SQUARE, 2, 0.6, capture_radius=0.05), Limits(1.0))
+    with pytest.raises(InvalidInputError, match="Euclidean"):
+        dynamic_safe_set(game, Limits(1.0, norm="box"))
+    with pytest.raises(InvalidInputError, match="GiB"):
+        dynamic_safe_set(game, Limits(1.0), hx=0.005, hv=0.01)
