@@ -152,10 +152,18 @@ def open_results(path):
     from .spec import StudyError
 
     path = Path(path)
+    expected = "expects a results file written by `kpdyn sweep` (netCDF, the study's output)"
     if not path.exists():
         raise StudyError(f"no results file {str(path)!r}")
-    with xr.open_dataset(path, engine="netcdf4") as ds:
-        out = ds.load()
+    if path.suffix.lower() == ".toml":
+        raise StudyError(f"{path} is a study file: kpdyn plot {expected}; run `kpdyn sweep {path}` first "
+                         f"and plot the file named by its study.output")
+    try:
+        with xr.open_dataset(path, engine="netcdf4") as ds:
+            out = ds.load()
+    except (OSError, ValueError) as exc:
+        raise StudyError(f"{path} is not a kpdyn results file: kpdyn plot {expected} "
+                         f"({type(exc).__name__}: {str(exc).splitlines()[0] if str(exc) else 'unreadable'})") from None
     if "outcome" not in out:
         raise StudyError(f"{path} is not a kpdyn results file (no 'outcome' variable)")
     return out

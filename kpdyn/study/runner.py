@@ -6,6 +6,7 @@ import os
 import sys
 import time
 
+from ..errors import KpdynError
 from .cells import batches, cells, evaluate_batch
 from .results import Journal, journal_path, to_dataset, write_dataset
 from .spec import Study, StudyError
@@ -20,11 +21,13 @@ class Progress:
         self.total, self.done, self.stream = total, done, stream or sys.stderr
         self.enabled, self.start, self.last, self.first = enabled, time.monotonic(), 0.0, done
         self.tty = hasattr(self.stream, "isatty") and self.stream.isatty()
+        self.closed = False
 
     def update(self, n: int = 1):
         self.done += n
         now = time.monotonic()
-        if not self.enabled or (now - self.last < (0.2 if self.tty else 10.0) and self.done < self.total):
+        final = self.done >= self.total
+        if not self.enabled or self.closed or (now - self.last < (0.2 if self.tty else 10.0) and not final):
             return
         self.last = now
         rate = (self.done - self.first) / max(now - self.start, 1e-9)
@@ -35,16 +38,34 @@ class Progress:
         fill = int(width * self.done / max(self.total, 1))
         line = f"[{'#' * fill}{'.' * (width - fill)}] {self.done}/{self.total} cells, {left} left, ETA {eta_text}"
         self.stream.write(("\r" + line) if self.tty else line + "\n")
-        if self.tty and self.done >= self.total:
+        if self.tty and final:
             self.stream.write("\n")
         self.stream.flush()
+        self.closed = final  # the final line is drawn once, however often `update` is called after it
+
+
+def _watch_parent(parent: int, interval: float = 0.5):
+    """Pool initializer: a daemon thread that ends this worker once its parent is gone.
+
+    A worker killed parent (even by SIGKILL, which runs no handler) is re-parented, so
+    `os.getppid()` changes; polling it is portable (no `prctl`) and costs nothing.
+    """
+    import threading
+
+    def watch():
+        while os.getppid() == parent:
+            time.sleep(interval)
+        os._exit(1)
+
+    threading.Thread(target=watch, name="kpdyn-parent-watch", daemon=True).start()
 
 
 def _local_pool(workers: int):
     import multiprocessing
     from concurrent.futures import ProcessPoolExecutor
 
-    return ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn"))
+    return ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn"),
+                               initializer=_watch_parent, initargs=(os.getpid(),))
 
 
 def _run_local(study, todo, workers, on_done):
@@ -81,8 +102,41 @@ def _client(scheduler):
         raise StudyError("--scheduler needs dask.distributed: pip install 'kpdyn[cluster]'") from None
     try:
         return Client(scheduler, timeout=30)
-    except (OSError, TimeoutError) as exc:
-        raise StudyError(f"cannot reach the Dask scheduler at {scheduler!r}: {exc}") from None
+    except (OSError, TimeoutError, ValueError, TypeError) as exc:  # ValueError: "missing port number"
+        raise StudyError(f"--scheduler {scheduler!r}: cannot reach a Dask scheduler there "
+                         f"(expected an address such as tcp://host:8786): {exc}") from None
+
+
+def _check_workers(workers):
+    if workers is None:
+        return
+    if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
+        raise StudyError(f"--workers must be an integer >= 1, got {workers!r}")
+
+
+def _complete(study: Study):
+    """The results dataset if `study.output` holds a finished run of this very study, else None."""
+    from .results import open_results
+
+    if not study.output.exists():
+        return None
+    try:
+        ds = open_results(study.output)
+    except (KpdynError, OSError, ValueError):
+        return None
+    if ds.attrs.get("study_digest") != study.digest or int((ds["outcome"] < 0).sum()):
+        return None
+    if study.critical_speed and int(ds["k_high"].isnull().sum()):
+        return None
+    return ds
+
+
+def _start(journal: Journal, study: Study):
+    try:
+        journal.start()
+    except OSError as exc:
+        raise StudyError(f"cannot create the output folder of study.output = {str(study.output)!r}: "
+                         f"{exc.strerror or exc}") from None
 
 
 def run(study: Study, client=None, *, workers: int | None = None, resume: bool = False, overwrite: bool = False,
@@ -95,38 +149,54 @@ def run(study: Study, client=None, *, workers: int | None = None, resume: bool =
     """
     if not isinstance(study, Study):
         raise StudyError(f"study must be a kpdyn.study.Study (see kpdyn.study.load), got {type(study).__name__}")
+    _check_workers(workers)  # every bad argument fails before the journal is touched
+    out = stream or sys.stderr
     journal = Journal(journal_path(study), study.digest)
+    if not overwrite:
+        finished = _complete(study)
+        if finished is not None:
+            total = len(cells(study))
+            out.write(f"{study.name}: already complete ({total} cells) -> {study.output}; "
+                      f"use --overwrite to recompute\n")
+            out.flush()
+            return finished
     if journal.path.exists() and not (resume or overwrite):
         raise StudyError(f"{journal.path} exists from an earlier sweep: pass --resume to continue it or "
                          f"--overwrite to start again")
     done = journal.read() if (resume and journal.path.exists()) else {}
-    if not done:
-        journal.start()
-    keys = [k for k in cells(study) if k not in done]
-    todo = sorted(batches(study, keys), key=lambda b: b[0][0] != "bracket")  # long brackets first
-    bar = Progress(len(done) + len(keys), stream=stream, enabled=progress, done=len(done))
+    own = isinstance(client, str)
+    client = _client(client)  # connect before writing anything: a failed start leaves no journal
+    created = not done
+    try:
+        if created:
+            _start(journal, study)
+        keys = [k for k in cells(study) if k not in done]
+        todo = sorted(batches(study, keys), key=lambda b: b[0][0] != "bracket")  # long brackets first
+        bar = Progress(len(done) + len(keys), stream=stream, enabled=progress, done=len(done))
 
-    def on_done(records):
-        journal.append(records)
-        for r in records:
-            done[tuple(r["key"])] = r
-        bar.update(len(records))
+        def on_done(records):
+            journal.append(records)
+            for r in records:
+                done[tuple(r["key"])] = r
+            bar.update(len(records))
 
-    if todo:
-        if client is not None:
-            own = isinstance(client, str)
-            client = _client(client)
-            try:
+        if todo:
+            if client is not None:
                 _run_dask(study, todo, client, on_done)
-            finally:
-                if own:
-                    client.close()
-        else:
-            workers = workers or os.cpu_count() or 1
-            if not isinstance(workers, int) or workers < 1:
-                raise StudyError(f"workers must be an integer >= 1, got {workers!r}")
-            _run_local(study, todo, workers, on_done)
-    bar.update(0)
+            else:
+                _run_local(study, todo, workers or os.cpu_count() or 1, on_done)
+        bar.update(0)
+    except BaseException:
+        if created and not done and journal.path.exists():
+            journal.path.unlink()  # nothing finished: an empty journal would only block the next start
+        raise
+    finally:
+        if own and client is not None:
+            client.close()
     ds = to_dataset(study, done)
-    write_dataset(ds, study.output)
+    try:
+        write_dataset(ds, study.output)
+    except OSError as exc:
+        raise StudyError(f"cannot write the results file study.output = {str(study.output)!r}: "
+                         f"{exc.strerror or exc}") from None
     return ds

@@ -71,6 +71,7 @@ def test_local_sweep_matches_direct_solves(tmp_path):
     back = open_results(study.output)
     same(ds, back)
     assert back.attrs["kpdyn_version"] == kpdyn.__version__ and "sweep-test" in back.attrs["study_text"]
+    study.output.unlink()
     with pytest.raises(ValueError, match="--resume"):
         run(study, workers=1, progress=False)  # an earlier journal is never silently discarded
 
@@ -123,3 +124,98 @@ def test_plot_command_writes_maps_and_curves(tmp_path):
     res = subprocess.run([sys.executable, "-m", "kpdyn.cli", "plot", str(study.output), "--out", "x.gif"],
                          capture_output=True, text=True)
     assert res.returncode == 2 and "--out" in res.stderr and "Traceback" not in res.stderr
+
+
+def cli(*argv):
+    env = dict(os.environ, PYTHONPATH=str(Path(kpdyn.__file__).resolve().parents[1]))
+    return subprocess.run([sys.executable, "-m", "kpdyn.cli", *argv], env=env, capture_output=True, text=True,
+                          timeout=300)
+
+
+def one_line_error(res, *words):
+    assert res.returncode == 2, res.stderr
+    assert "Traceback" not in res.stderr and len(res.stderr.strip().splitlines()) == 1, res.stderr
+    for word in words:
+        assert word in res.stderr, res.stderr
+
+
+def test_finished_study_rerun_is_a_no_op(tmp_path):
+    import io
+
+    study = write(tmp_path, "twice", critical="false", speeds=2)
+    first = run(study, workers=1, progress=False)
+    stamp = study.output.stat().st_mtime_ns
+    log = io.StringIO()
+    again = run(study, workers=1, progress=False, stream=log)
+    assert f"sweep-test: already complete (8 cells) -> {study.output}; use --overwrite" in log.getvalue()
+    assert study.output.stat().st_mtime_ns == stamp  # nothing recomputed or rewritten
+    same(first, again)
+    res = cli("sweep", str(study.path), "--quiet")
+    assert res.returncode == 0 and "already complete" in res.stderr
+    # an edited study file is not "complete": the journal of the old one is still protected
+    study.path.write_text(study.path.read_text().replace("sweep-test", "sweep-test-2"))
+    with pytest.raises(ValueError, match="--resume"):
+        run(load(study.path), workers=1, progress=False)
+
+
+def test_bad_starts_are_one_line_errors_and_leave_no_journal(tmp_path):
+    study = write(tmp_path, "bad", critical="false", speeds=2)
+    for workers in ("0", "-3"):
+        one_line_error(cli("sweep", str(study.path), "--workers", workers), "--workers", workers)
+        assert not journal_path(study).exists()
+    with pytest.raises(ValueError, match="--workers"):
+        run(study, workers=0, progress=False)
+    if __import__("importlib").util.find_spec("distributed") is not None:
+        one_line_error(cli("sweep", str(study.path), "--scheduler", "notanaddress"), "--scheduler", "notanaddress")
+        assert not journal_path(study).exists() and not study.output.exists()
+    blocker = tmp_path / "plainfile"
+    blocker.write_text("")
+    unreachable = tmp_path / "unreachable.toml"
+    unreachable.write_text(study.path.read_text().replace('output = "bad.nc"', f'output = "{blocker}/sub/x.nc"'))
+    one_line_error(cli("sweep", str(unreachable)), "cannot create the output folder", "study.output")
+
+
+def test_final_progress_line_is_printed_once(tmp_path):
+    import io
+
+    from kpdyn.study.runner import Progress
+
+    log = io.StringIO()
+    run(write(tmp_path, "progress", critical="false", speeds=2), workers=1, stream=log)
+    assert log.getvalue().count("8/8 cells") == 1, log.getvalue()
+    bar = Progress(3, stream=log)
+    bar.update(3)
+    bar.update(0)
+    bar.update(0)
+    assert log.getvalue().count("3/3 cells") == 1
+
+
+def test_plot_of_a_study_file_says_what_it_expects(tmp_path):
+    study = write(tmp_path, "notyet", critical="false", speeds=2)
+    one_line_error(cli("plot", str(study.path), "--out", str(tmp_path / "x.png")),
+                   "expects a results file written by `kpdyn sweep`")
+    other = tmp_path / "other.nc"
+    other.write_text("not netcdf")
+    one_line_error(cli("plot", str(other), "--out", str(tmp_path / "x.png")), "not a kpdyn results file")
+
+
+def test_pool_workers_die_with_a_killed_parent(tmp_path):
+    psutil = pytest.importorskip("psutil")
+    f = tmp_path / "orphans.toml"
+    f.write_text(STUDY.format(output="orphans.nc", critical="false", speeds=60).replace("regular = 3", "regular = 6"))
+    env = dict(os.environ, PYTHONPATH=str(Path(kpdyn.__file__).resolve().parents[1]))
+    proc = subprocess.Popen([sys.executable, "-m", "kpdyn.cli", "sweep", str(f), "--workers", "2", "--quiet"],
+                            env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    parent = psutil.Process(proc.pid)
+    workers = []
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and len(workers) < 2:
+        workers = [c for c in parent.children(recursive=True) if "spawn_main" in " ".join(c.cmdline())]
+        time.sleep(0.1)
+    assert len(workers) == 2, "the pool never started"
+    time.sleep(1.0)  # let them take work
+    everyone = parent.children(recursive=True)
+    os.kill(proc.pid, signal.SIGKILL)
+    proc.wait()
+    gone, alive = psutil.wait_procs(everyone, timeout=10)
+    assert not alive, f"orphans still running: {[p.pid for p in alive]}"
