@@ -19,7 +19,7 @@ import numpy as np
 import kpdyn
 from kpdyn.kinematic import bottleneck_transition
 from kpdyn.kinematic.formations import cut_lanes, formation_for_lanes, leaving_lanes
-from kpdyn.plotting import plot_formation, plot_layout, plot_transition
+from kpdyn.plotting import game_title, plot_formation, plot_layout, plot_transition
 
 CASES = [("regular:5", 2, 0.32), ("regular:6", 3, 0.27), ("regular:7", 3, 0.28), ("uneven:7", 3, 0.4)]
 
@@ -44,8 +44,9 @@ def figure1(out: Path, figure):
     hub = np.asarray(st.hub)
     cut = formation_for_lanes(game, cut_lanes(game, {2, 3}))  # its groups say who blocks what
     same = cut is not None and np.allclose(np.sort(cut.positions, axis=0), np.sort(hub, axis=0), atol=1e-9)
-    ax = figure(1, 1, (6, 6))[0]
-    plot_formation(game, cut if same else hub, ax, label="pentagon, 2 pursuers, k = 0.32 (kpdyn's Figure 1)")
+    ax = figure(1, 1, (6, 6.8))[0]
+    plot_formation(game, cut if same else hub, ax, label=f"kpdyn's Figure 1: {game_title(game)}",
+                   legend="hub" + (": cut formation {2, 3} | {0, 1, 4}" if same else ""))
     red = st.nodes[st.nodes[node_at(st, 0, hub)].reposition]
     at2 = st.nodes[node_at(st, 2, hub)]
     yellow = st.nodes[at2.reposition]
@@ -53,6 +54,7 @@ def figure1(out: Path, figure):
     plot_transition(hub, red.positions, ax, color="tab:red", label="ball at 0: close in")
     plot_transition(hub, yellow.positions, ax, color="gold", label="ball at 2: close in")
     plot_transition(yellow.positions, light.positions, ax, color="lightskyblue", label="pass 2 -> 3: reply")
+    ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.05), ncol=2, frameon=False)  # off the anchors
     ax.figure.savefig(out / "figure1.png", dpi=120)
     return {"hub": hub, "red": red.positions, "yellow": yellow.positions}
 
@@ -85,7 +87,7 @@ def formation_row(spec, m, k, out: Path, figure):
         plot_transition(a.positions, b.positions[perm], axes[-1], color=f"C{c}")
     axes[-1].set_title(f"transitions: longest {worst:.2f}, v_p T_min {reach:.2f}", fontsize=9)
     name = spec.replace(":", "")
-    axes[0].figure.suptitle(f"{game.layout.name}, m = {m}, k = {k}", fontsize=10)
+    axes[0].figure.suptitle(game_title(game), fontsize=10)
     axes[0].figure.savefig(out / f"formations_{name}_{m}.png", dpi=100)
     return found, worst, reach
 

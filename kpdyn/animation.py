@@ -21,8 +21,10 @@ def animate(game, timeline, path, fps: int = 20, *, speed: float = 1.0, max_fram
 
     `.gif` uses pillow (matplotlib's `PillowWriter`); `.mp4` needs `ffmpeg` on the PATH. `speed`
     is game time units per second of video; at most `max_frames` frames are drawn (the time step
-    grows if the game is longer). Pursuers are circles (radius at least the capture radius), the
-    ball a black dot, each with a trail of the last `trail` time units. Returns the path.
+    grows if the game is longer). Pursuers are coloured circles (radius at least the capture
+    radius), the ball a red star (anchors are black dots), each with a trail of the last `trail`
+    time units; the title states layout, m, k, r and the time, the legend names every mark.
+    Returns the path.
     """
     path = Path(path)
     suffix = path.suffix.lower()
@@ -42,13 +44,13 @@ def animate(game, timeline, path, fps: int = 20, *, speed: float = 1.0, max_fram
     from matplotlib.figure import Figure
     from matplotlib.patches import Circle
 
-    from .plotting.figures import _pursuer_radius, plot_layout
+    from .plotting.figures import _BALL, _pursuer_radius, game_title, plot_layout
 
     end = timeline.end_time
     count = int(min(max_frames, max(2, np.ceil(end / speed * fps) + 1)))
     times = np.linspace(0.0, end, count)
     ball, pursuers = timeline.sample(times)
-    fig = Figure(figsize=(5, 5))
+    fig = Figure(figsize=(6.6, 5))
     FigureCanvasAgg(fig)
     ax = fig.add_subplot()
     plot_layout(game.layout, ax)
@@ -56,9 +58,15 @@ def animate(game, timeline, path, fps: int = 20, *, speed: float = 1.0, max_fram
     circles = [ax.add_patch(Circle(pursuers[0, j], rad, fc=f"C{j % 10}", ec="k", zorder=7))
                for j in range(game.pursuers)]
     trails = [ax.plot([], [], "-", color=f"C{j % 10}", lw=1)[0] for j in range(game.pursuers)]
-    (ball_dot,) = ax.plot(*ball[0], "o", color="k", ms=7, zorder=8)
-    (ball_trail,) = ax.plot([], [], "-", color="k", lw=1)
-    title = ax.set_title("", fontsize=9)
+    (ball_dot,) = ax.plot(*ball[0], zorder=8, label="ball", **_BALL)
+    (ball_trail,) = ax.plot([], [], "-", color="tab:red", lw=1)
+    for j in range(game.pursuers):
+        ax.plot([], [], "o", color=f"C{j % 10}", mec="k", ms=8, label=f"pursuer {j}")
+    ax.plot([], [], "o", color="k", ms=5, label="anchor")
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0, frameon=False)
+    fig.subplots_adjust(left=0.08, right=0.76, top=0.88, bottom=0.08)
+    head = game_title(game)
+    title = ax.set_title(head, fontsize=8)
     dt = times[1] - times[0] if count > 1 else 1.0
     keep = max(1, int(round(trail / dt)))
 
@@ -70,7 +78,7 @@ def animate(game, timeline, path, fps: int = 20, *, speed: float = 1.0, max_fram
         ball_dot.set_data([ball[i, 0]], [ball[i, 1]])
         ball_trail.set_data(ball[lo:i + 1, 0], ball[lo:i + 1, 1])
         done = i == count - 1
-        title.set_text(f"t = {times[i]:.2f}" + (f"   {timeline.summary()}" if done else ""))
+        title.set_text(f"{head}\nt = {times[i]:.2f}" + (f"   {timeline.summary()}" if done else ""))
         if done and timeline.captured:
             ball_dot.set_color("gold")
         return circles + trails + [ball_dot, ball_trail, title]

@@ -145,3 +145,45 @@ def test_paper_figures_example_writes_pngs(tmp_path, capsys):
     assert all((tmp_path / n).stat().st_size > 10_000 for n in names)
     out = capsys.readouterr().out
     assert "hub [[-0.588, -0.191], [0.588, -0.191]]" in out and "[[-0.656, 0.076], [0.656, 0.076]]" in out
+
+
+def test_strategy_title_legend_and_ball(pentagon):
+    game, strategy = pentagon
+    fig = plot_strategy(game, strategy, anchor=0)
+    ax = fig.axes[0]
+    assert "regular:5, m = 2, k = v_p/v_e = 0.35, r = 0" in ax.get_title()
+    texts = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert "hub" in texts and "anchor" in texts and "ball (resting at anchor 0)" in texts
+    (ball,) = gids(fig, "ball")
+    (anchors,) = gids(fig, "anchors")
+    assert ball.get_marker() != anchors.get_marker()  # the ball is never drawn like an anchor
+    assert not gids(plot_strategy(game, strategy), "ball")  # every anchor: no single resting ball
+
+
+def test_formation_names_its_pursuers_in_the_legend(pentagon):
+    game, _ = pentagon
+    f = formation_for_lanes(game, cut_lanes(game, {2, 3}))
+    fig = plot_formation(game, f, legend="hub")
+    assert "hub" in [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
+
+
+def test_animation_frames_carry_title_and_legend(pentagon, tmp_path, monkeypatch):
+    from matplotlib.animation import FuncAnimation
+
+    game, strategy = pentagon
+    tl = simulate(game, strategy, GreedyEvader(), start_anchor=2)
+    seen = []
+    original = FuncAnimation.save
+
+    def save(self, *args, **kwargs):
+        seen.append(self._fig)
+        return original(self, *args, **kwargs)
+
+    monkeypatch.setattr(FuncAnimation, "save", save)
+    animate(game, tl, tmp_path / "game.gif", fps=5, max_frames=4, dpi=40)
+    ax = seen[0].axes[0]
+    assert "m = 2" in ax.get_title() and "k = v_p/v_e = 0.35" in ax.get_title()
+    texts = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert texts[:3] == ["ball", "pursuer 0", "pursuer 1"] and "anchor" in texts
+    ball = next(line for line in ax.lines if line.get_label() == "ball")
+    assert ball.get_marker() == "*"

@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 __all__ = ["plot_layout", "plot_regions", "plot_formation", "plot_transition", "plot_strategy", "plot_timeline",
-           "formation_regions"]
+           "formation_regions", "game_title"]
 
 _LANE_STYLE = {"color": "tab:red", "lw": 0.6, "ls": ":", "alpha": 0.7}
 _REGION = "#9ecae1"  # light blue
@@ -45,6 +45,20 @@ def _finish(ax, layout, pad=0.25):
 
 def _pursuer_radius(game) -> float:
     return max(game.capture_radius, 0.035 * game.layout.scale)
+
+
+def game_title(game) -> str:
+    """`layout, m, k, r` of `game` in one line, for titles (k = v_p / v_e, r in distance units)."""
+    return (f"{game.layout.name or 'layout'}, m = {game.pursuers}, k = v_p/v_e = {game.speed_ratio:.4g}, "
+            f"r = {game.capture_radius:g}")
+
+
+def _side_legend(ax):
+    """The legend to the right of the axes, so that it never hides an anchor or a pursuer."""
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0, frameon=False)
+
+
+_BALL = {"marker": "*", "color": "tab:red", "mec": "k", "mew": 0.8, "ms": 13, "ls": "none"}  # never an anchor dot
 
 
 def plot_layout(layout, ax=None, *, lanes: bool = True, numbers: bool = True, lane_style=None):
@@ -135,13 +149,14 @@ def _formation_parts(game, formation, tol):
 
 
 def plot_formation(game, formation, ax=None, *, color: str = "tab:blue", label: str | None = None,
-                   lane_regions: bool = False, tol: float = 1e-9):
+                   lane_regions: bool = False, tol: float = 1e-9, legend: str | None = None):
     """A formation in the style of the paper's Figure 1: each pursuer's common region (light
     blue: where it blocks every lane of its group), the pursuers as circles and, with
     `lane_regions`, the region of every lane it blocks (faint).
 
     `formation`: a `kpdyn.kinematic.Formation` (its groups say which pursuer blocks which lanes)
     or positions `(m, 2)` (each pursuer then blocks the lanes it has margin >= `tol` on).
+    `label` is the title; `legend`, if given, names the pursuers in the axes' legend (e.g. "hub").
     """
     from matplotlib.patches import Circle, Polygon
 
@@ -160,6 +175,10 @@ def plot_formation(game, formation, ax=None, *, color: str = "tab:blue", label: 
     rad = _pursuer_radius(game)
     for j, x in enumerate(positions):
         ax.add_patch(Circle(x, rad, fc=color, ec="k", lw=0.8, zorder=7, gid="pursuer"))
+    if legend:
+        ax.plot([], [], "o", color=color, mec="k", ms=9, label=legend)
+        ax.plot([], [], "s", color=_REGION, mec="tab:blue", ms=9, alpha=0.6, label="where each pursuer blocks its lanes")
+        ax.legend(fontsize=8, loc="lower right")
     if label is None and hasattr(formation, "label"):
         label = formation.label
     if label:
@@ -204,17 +223,20 @@ def plot_transition(starts, targets, ax=None, *, color: str = "tab:orange", labe
 
 def plot_strategy(game, strategy, anchor=None, ax=None):
     """Nodes of `strategy` at `anchor` (default every anchor), pursuers coloured by rank, with an
-    arrow along each reposition edge (dashed to the anchor for a close-in node) and the hub as
-    large hollow circles."""
+    arrow along each reposition edge (solid; dashed to the anchor for a close-in node), the hub
+    as large hollow circles and the resting ball as a red star. The title states layout, m, k
+    and r; the legend names ranks, edges, hub and ball. Returns the figure."""
     from matplotlib import colormaps
-    from matplotlib.patches import Circle, FancyArrowPatch
+    from matplotlib.patches import FancyArrowPatch
 
-    ax = _axes(ax)
+    fresh = ax is None
+    ax = _axes(ax, size=(7.2, 5.0))
     plot_layout(game.layout, ax)
     nodes = [nd for nd in strategy.nodes if anchor is None or nd.anchor == anchor]
     top = max((nd.rank for nd in strategy.nodes), default=0)
     cmap = colormaps["viridis"]
     p = game.layout.anchors
+    kinds = set()
     for nd in nodes:
         c = cmap(nd.rank / max(top, 1))
         x = np.asarray(nd.positions, float)
@@ -225,32 +247,46 @@ def plot_strategy(game, strategy, anchor=None, ax=None):
             ends, style = np.asarray(strategy.nodes[nd.reposition].positions, float), "-"
         for a, b in zip(x, ends):
             if np.hypot(*(b - a)) > 0:
+                kinds.add(style)
                 ax.add_patch(FancyArrowPatch(a, b, arrowstyle="-|>", mutation_scale=8, color=c, lw=0.9, ls=style,
                                              zorder=6, gid="reposition"))
-    for r in sorted({nd.rank for nd in nodes}):
-        ax.plot([], [], "o", color=cmap(r / max(top, 1)), label=f"rank {r}")
+    ranks = sorted({nd.rank for nd in nodes})
+    shown = ranks if len(ranks) <= 6 else [ranks[0], *ranks[len(ranks) // 3::max(1, len(ranks) // 3)][:3], ranks[-1]]
+    for r in sorted(set(shown)):
+        ax.plot([], [], "o", color=cmap(r / max(top, 1)), label=f"node of rank {r}")
+    if "-" in kinds:
+        ax.plot([], [], "-", color="0.3", lw=0.9, label="reposition (ball resting)")
+    if "--" in kinds:
+        ax.plot([], [], "--", color="0.3", lw=0.9, label="close-in to the ball")
     if strategy.hub is not None:
         for x in np.asarray(strategy.hub, float):
-            ax.add_patch(Circle(x, 1.6 * _pursuer_radius(game), fc="none", ec="tab:blue", lw=1.5, zorder=8, gid="hub"))
-        ax.plot([], [], "o", mfc="none", mec="tab:blue", label="hub")
+            ax.plot(*x, "o", mfc="none", mec="tab:blue", mew=1.5, ms=14, zorder=8, gid="hub")
+        ax.plot([], [], "o", mfc="none", mec="tab:blue", mew=1.5, ms=10, label="hub")
+    ax.plot([], [], "o", color="k", ms=5, label="anchor")
+    where = "every anchor" if anchor is None else f"anchor {anchor}"
     if anchor is not None:
-        ax.add_patch(Circle(p[anchor], 0.05 * game.layout.scale, fc="none", ec="tab:red", lw=1.5, zorder=8))
-        ax.set_title(f"strategy nodes at anchor {anchor}", fontsize=10)
-    if nodes:
-        ax.legend(fontsize=7, loc="lower right")
-    return _finish(ax, game.layout)
+        ax.plot(*p[anchor], zorder=9, gid="ball", label=f"ball (resting at anchor {anchor})", **_BALL)
+    ax.set_title(f"{game_title(game)}\nstrategy nodes at {where} ({len(nodes)} of {len(strategy.nodes)})",
+                 fontsize=9)
+    _side_legend(ax)
+    fig = _finish(ax, game.layout)
+    if fresh:
+        fig.subplots_adjust(left=0.08, right=0.7, top=0.9, bottom=0.08)
+    return fig
 
 
 def plot_timeline(timeline, times=None, ax=None, *, samples: int = 600):
     """Paths of the pursuers (coloured) and the ball (black) over `times` (default `samples`
     instants over the game plus every event time); circles at the start, a star at the capture."""
-    ax = _axes(ax)
+    fresh = ax is None
+    ax = _axes(ax, size=(7.2, 5.0))
     game = timeline.game
     plot_layout(game.layout, ax, lane_style={"color": "0.7", "lw": 0.4, "ls": "-"})
     if times is None:
         times = np.union1d(np.linspace(0.0, timeline.end_time, samples), timeline.event_times())
     ball, pursuers = timeline.sample(times)
-    ax.plot(ball[:, 0], ball[:, 1], "-", color="k", lw=1.6, label="ball", gid="path")
+    ax.plot(ball[:, 0], ball[:, 1], "-", color="k", lw=1.6, label="ball path", gid="path")
+    ax.plot(*ball[0], zorder=9, label="ball at the start", **_BALL)
     for j in range(pursuers.shape[1]):
         c = f"C{j % 10}"
         ax.plot(pursuers[:, j, 0], pursuers[:, j, 1], "-", color=c, lw=1.2, label=f"pursuer {j}", gid="path")
@@ -258,6 +294,11 @@ def plot_timeline(timeline, times=None, ax=None, *, samples: int = 600):
         ax.plot(*pursuers[-1, j], "o", color=c, ms=6)
     if timeline.captured:
         ax.plot(*timeline.capture_point, "*", color="gold", mec="k", ms=14, zorder=9, label="capture", gid="capture")
-    ax.set_title(timeline.summary(), fontsize=9)
-    ax.legend(fontsize=7, loc="lower right")
-    return _finish(ax, game.layout)
+    ax.plot([], [], "o", mfc="none", mec="0.3", ms=7, label="pursuer start")
+    ax.plot([], [], "o", color="0.3", ms=6, label="pursuer end")
+    ax.set_title(f"{game_title(game)}\n{timeline.summary()}", fontsize=8)
+    _side_legend(ax)
+    fig = _finish(ax, game.layout)
+    if fresh:
+        fig.subplots_adjust(left=0.08, right=0.7, top=0.9, bottom=0.08)
+    return fig
