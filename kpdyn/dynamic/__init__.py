@@ -1,4 +1,4 @@
-"""Acceleration-bounded pursuers (MODEL.md section 3): limits, motion profiles, interception,
+"""Acceleration-bounded pursuers (docs/model.md section 5): limits, motion profiles, interception,
 Ruckig and collocation moves, verification of kinematic strategies, dynamic verdicts."""
 
 from .checker import check_strategy

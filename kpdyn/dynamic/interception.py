@@ -1,4 +1,4 @@
-"""Interception of a pass by acceleration-bounded pursuers (MODEL.md section 3).
+"""Interception of a pass by acceleration-bounded pursuers (docs/model.md section 5).
 
 A pursuer at rest at `x` when pass `l = (s, t)` starts intercepts iff some `tau in [0, T_l]` has
 `|x - b(tau)| <= r + D(tau)` (`b` the ball, `D` the farthest distance from rest). Its *margin*

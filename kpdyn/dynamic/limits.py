@@ -1,4 +1,4 @@
-"""Acceleration (and optional jerk) bounds of double-integrator pursuers (MODEL.md section 3)."""
+"""Acceleration (and optional jerk) bounds of double-integrator pursuers (docs/model.md section 5)."""
 
 from __future__ import annotations
 

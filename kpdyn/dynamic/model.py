@@ -2,7 +2,7 @@
 
 Every move of a strategy is a straight rest-to-rest move, so at any instant a pursuer can brake
 within `delay = v/a` and the brake point lies on the rest of its segment (its plan stops by then).
-Hence (MODEL.md section 3):
+Hence (docs/model.md section 5):
 
 - a lane is *held* through a move by a pursuer whose whole segment lies in the lane's inner region
   for braking delay `delay` (`interception.inner_lanes`; convex, so both ends suffice);

@@ -1,6 +1,6 @@
 """Time-optimal one-dimensional motion from rest: closed forms, or Ruckig with a jerk bound.
 
-For a double integrator with `|x'| <= v`, `|x''| <= a` (MODEL.md section 3):
+For a double integrator with `|x'| <= v`, `|x''| <= a` (docs/model.md section 5):
 
 - rest-to-rest over distance `d` (bang-coast-bang): `t(d) = 2 sqrt(d/a)` for `d <= v^2/a`, else
   `d/v + v/a`; its inverse `R(T) = a T^2/4` for `T <= 2v/a`, else `v (T - v/a)`;

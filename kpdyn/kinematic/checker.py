@@ -1,4 +1,4 @@
-"""Independent re-verification of a ranked pursuer strategy (MODEL.md section 2).
+"""Independent re-verification of a ranked pursuer strategy (docs/model.md section 2).
 
 This module shares no code with the synthesis: interception is decided in the *time* domain, by
 the quadratic `|x - b(tau)|^2 - (r' + v_p tau)^2 <= 0` on `[0, T]` (the synthesis uses a

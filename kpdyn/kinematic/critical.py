@@ -1,4 +1,4 @@
-"""Critical speed of a layout as a certified bracket `[low, high]` (MODEL.md section 2)."""
+"""Critical speed of a layout as a certified bracket `[low, high]` (docs/model.md section 2)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Interception regions of lanes and their signed margins (MODEL.md section 1).
+"""Interception regions of lanes and their signed margins (docs/model.md section 1).
 
 The region of lane `l = (s, t)` is `C_l = conv(Disc(p_s, r) U Disc(p_t, r + k |p_t - p_s|))`.
 Its *margin* at a point `x` is

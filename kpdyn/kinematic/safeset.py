@@ -1,4 +1,4 @@
-"""Grid safe-set certificates for the evader (MODEL.md section 2, "evader certificates").
+"""Grid safe-set certificates for the evader (docs/model.md section 2, "evader certificates").
 
 States are `(s, c)`: the evader resting at anchor `s`, the pursuers in grid cells
 `c = (c_1..c_m)` (`m <= 2`). Every test favours the pursuers (docs/evader-certificates.md):

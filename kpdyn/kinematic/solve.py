@@ -1,4 +1,4 @@
-"""`solve(game)`: a certified verdict for the kinematic game (MODEL.md section 2)."""
+"""`solve(game)`: a certified verdict for the kinematic game (docs/model.md section 2)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""A pursuer strategy as plain data: ranked nodes with fixed pursuer labels (MODEL.md section 2)."""
+"""A pursuer strategy as plain data: ranked nodes with fixed pursuer labels (docs/model.md section 2)."""
 
 from __future__ import annotations
 

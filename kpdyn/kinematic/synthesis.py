@@ -1,4 +1,4 @@
-"""Attractor synthesis of a ranked pursuer strategy (MODEL.md section 2).
+"""Attractor synthesis of a ranked pursuer strategy (docs/model.md section 2).
 
 Nodes are `(anchor, configuration)` pairs. Rank-0 nodes *close in*: every lane out of the anchor is
 blocked (or a pursuer already captures). A node of rank `r > 0` has a *reposition* to a node of
