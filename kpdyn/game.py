@@ -14,7 +14,7 @@ __all__ = ["Game"]
 
 @dataclass(frozen=True)
 class Game:
-    """A keep-away game (MODEL.md section 1).
+    """A keep-away game (docs/model.md section 1).
 
     `pursuer_speed` and `evader_speed` in distance units per time unit; `capture_radius` in
     distance units. The speed ratio is `k = pursuer_speed / evader_speed`.
