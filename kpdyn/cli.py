@@ -42,7 +42,7 @@ def _parser() -> argparse.ArgumentParser:
                         help="cell side h of the grid safe set (distance units; default 0.25 %% of the layout "
                              "diameter for one pursuer, 1.8 %% for two)")
     s = sub.add_parser("solve", parents=[common, accel, evader], help="verdict at one pursuer speed")
-    s.add_argument("--speed", type=float, required=True, help="pursuer speed")
+    s.add_argument("--speed", type=float, required=True, help="absolute pursuer speed v_p (k = v_p / v_e)")
     s.add_argument("--save", metavar="FILE", default=None, help="write the solution to a certificate file (JSON)")
     h = sub.add_parser("check", help="re-verify a certificate file written by 'kpdyn solve --save'; exit 0 when "
                        "it verifies, 1 when it fails, 2 on bad input")
@@ -53,7 +53,7 @@ def _parser() -> argparse.ArgumentParser:
                    help="probes below the bisected bracket, for wins a failed probe hid (default 4; 0: none)")
     v = sub.add_parser("verify", parents=[common], help="solve the kinematic game, then verify its strategy "
                        "under an acceleration bound")
-    v.add_argument("--speed", type=float, required=True, help="pursuer speed")
+    v.add_argument("--speed", type=float, required=True, help="absolute pursuer speed v_p (k = v_p / v_e)")
     v.add_argument("--max-acceleration", type=float, required=True, help="acceleration bound (distance/time^2)")
     v.add_argument("--max-jerk", type=float, default=None, help="jerk bound for the moves (distance/time^3)")
     v.add_argument("--slack", type=float, default=1e-3,

@@ -1,4 +1,4 @@
-"""Playing a certified `Strategy` in continuous time (docs/model.md section 2), one phase at a time.
+"""Playing a certified `Strategy` in continuous time, one phase at a time (docs/model.md section 2).
 
 A *rest phase* starts when the ball comes to rest at an anchor (or at the start). The pursuers
 first finish the leg they are on (a late response, a walk to the hub), then follow the node they

@@ -12,7 +12,7 @@ A mover builds `Leg`s of constant-acceleration pieces (`motion`):
 - `intercept(t0, positions, velocities, source, target)`: the earliest interception of the pass
   `source -> target` that starts at `t0`, or None. Kinematic: the first root of
   `|x - b(tau)| = R + v tau`. Dynamic: brake, then accelerate straight to the ball (reach
-  `D(tau)` of docs/model.md section 5), the sound inner model of the dynamic checker.
+  `D(tau)`, docs/model.md section 5), the sound inner model of the dynamic checker.
 - `close_in_targets(anchor, positions)`: where a rank-0 node walks: the anchor (kinematic) or
   the point `r/2` from it on each pursuer's line (dynamic; `kpdyn.dynamic.model.walk_points`).
 """
