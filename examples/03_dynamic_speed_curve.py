@@ -31,8 +31,8 @@ def main(argv=None):
                                  progress=lambda a, b: print(f"  a = {a:g}: [{b.low:.4f}, {b.high:.4f}]",
                                                              file=sys.stderr, flush=True))
     print(curve.table())
-    fig = plot_speed_curve(curve, label=f"n={args.n}, m={args.m}, r={args.capture_radius:g}")
-    fig.axes[0].set_title(f"regular {args.n}-gon, {args.m} pursuer(s)")
+    fig = plot_speed_curve(curve, title=f"regular:{args.n}, m = {args.m}, r = {args.capture_radius:g}: "
+                                        f"k* over the acceleration bound")
     fig.tight_layout()
     fig.savefig(args.out, dpi=120)
     print(f"plot: {args.out}")
