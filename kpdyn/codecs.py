@@ -23,6 +23,7 @@ from .errors import InvalidInputError
 from .kinematic.evader import EvaderCertificate
 from .kinematic.grid import CellGrid
 from .kinematic.safeset import SafeSetCertificate
+from .dynamic.safeset import DynamicSafeSetCertificate
 
 __all__ = ["register_certificate", "certificate_kind", "certificate_to_dict", "from_dict_for", "field", "brief",
            "is_json", "encode_array", "decode_array", "encode_bits", "decode_bits"]
@@ -191,34 +192,65 @@ def _safe_set_to_dict(c: SafeSetCertificate) -> dict:
     action = np.where(c.safe, c.action, -1).astype("<i1")
     return {"pursuers": c.pursuers, "speed_ratio": c.speed_ratio, "capture_radius": c.capture_radius,
             "evader_waits": c.evader_waits, "tol": c.tol, "iterations": c.iterations,
-            "grid": {"origin": list(c.grid.origin), "h": c.grid.h, "shape": list(c.grid.shape)},
-            "safe": encode_bits(c.safe),
-            "action": {"shape": list(action.shape),
-                       "zlib": base64.b64encode(zlib.compress(action.tobytes(), 6)).decode("ascii")}}
+            "grid": _grid_dict(c.grid), "safe": encode_bits(c.safe), "action": _packed(action)}
 
 
 def _safe_set_from_dict(data: dict) -> SafeSetCertificate:
-    grid_data = field(data, "grid", "an object")
-    origin = field(grid_data, "origin", "a list")
-    shape = field(grid_data, "shape", "a list")
-    if len(origin) != 2 or len(shape) != 2 or not all(_TYPES["an integer"](s) and s >= 1 for s in shape):
-        raise InvalidInputError(f"grid must have a 2-number origin and a 2-integer shape, got {brief(grid_data)}")
-    grid = CellGrid((float(origin[0]), float(origin[1])), field(grid_data, "h", "a number"), (shape[0], shape[1]))
-    safe = decode_bits(field(data, "safe", "an object"))
-    packed = field(data, "action", "an object")
-    try:
-        raw = zlib.decompress(base64.b64decode(field(packed, "zlib", "a string"), validate=True))
-    except (ValueError, zlib.error):
-        raise InvalidInputError("action.zlib is not valid base64 of zlib data") from None
-    action_shape = tuple(_shape(packed))
-    if len(raw) != math.prod(action_shape):
-        raise InvalidInputError(f"action holds {len(raw)} bytes, shape {list(action_shape)} needs "
-                                f"{math.prod(action_shape)}")
-    action = np.frombuffer(raw, dtype="<i1").reshape(action_shape).astype(np.int8)
     return SafeSetCertificate(field(data, "pursuers", "an integer"), field(data, "speed_ratio", "a number"),
                               field(data, "capture_radius", "a number"), field(data, "evader_waits", "a boolean"),
-                              grid, np.asarray(safe, bool), action, field(data, "tol", "a number"),
+                              _grid_from(data, "grid"), np.asarray(decode_bits(field(data, "safe", "an object")), bool),
+                              _unpacked(field(data, "action", "an object"), "action"), field(data, "tol", "a number"),
                               field(data, "iterations", "an integer"))
 
 
 register_certificate("safe set", SafeSetCertificate, _safe_set_to_dict, _safe_set_from_dict)
+
+
+def _packed(a) -> dict:
+    a = np.asarray(a).astype("<i1")
+    return {"shape": list(a.shape), "zlib": base64.b64encode(zlib.compress(a.tobytes(), 6)).decode("ascii")}
+
+
+def _unpacked(packed, key: str) -> np.ndarray:
+    try:
+        raw = zlib.decompress(base64.b64decode(field(packed, "zlib", "a string"), validate=True))
+    except (ValueError, zlib.error):
+        raise InvalidInputError(f"{key}.zlib is not valid base64 of zlib data") from None
+    shape = tuple(_shape(packed))
+    if len(raw) != math.prod(shape):
+        raise InvalidInputError(f"{key} holds {len(raw)} bytes, shape {list(shape)} needs {math.prod(shape)}")
+    return np.frombuffer(raw, dtype="<i1").reshape(shape).astype(np.int8)
+
+
+def _grid_dict(grid: CellGrid) -> dict:
+    return {"origin": list(grid.origin), "h": grid.h, "shape": list(grid.shape)}
+
+
+def _grid_from(data, key: str) -> CellGrid:
+    grid_data = field(data, key, "an object")
+    origin, shape = field(grid_data, "origin", "a list"), field(grid_data, "shape", "a list")
+    if len(origin) != 2 or len(shape) != 2 or not all(_TYPES["an integer"](s) and s >= 1 for s in shape):
+        raise InvalidInputError(f"{key} must have a 2-number origin and a 2-integer shape, got {brief(grid_data)}")
+    return CellGrid((float(origin[0]), float(origin[1])), field(grid_data, "h", "a number"), (shape[0], shape[1]))
+
+
+def _dynamic_to_dict(c: DynamicSafeSetCertificate) -> dict:
+    return {"speed_ratio": c.speed_ratio, "capture_radius": c.capture_radius, "max_acceleration": c.max_acceleration,
+            "positions": _grid_dict(c.positions), "velocities": _grid_dict(c.velocities),
+            "valid_velocity": encode_bits(c.valid_velocity), "safe": encode_bits(c.safe),
+            "action": _packed(np.where(c.safe, c.action, -1)), "far_safe": [bool(x) for x in c.far_safe],
+            "far_action": [int(x) for x in c.far_action], "samples": c.samples, "tol": c.tol,
+            "iterations": c.iterations}
+
+
+def _dynamic_from_dict(data: dict) -> DynamicSafeSetCertificate:
+    return DynamicSafeSetCertificate(
+        field(data, "speed_ratio", "a number"), field(data, "capture_radius", "a number"),
+        field(data, "max_acceleration", "a number"), _grid_from(data, "positions"), _grid_from(data, "velocities"),
+        np.asarray(decode_bits(field(data, "valid_velocity", "an object")), bool),
+        np.asarray(decode_bits(field(data, "safe", "an object")), bool), _unpacked(field(data, "action", "an object"), "action"),
+        np.array(field(data, "far_safe", "a list"), bool), np.array(field(data, "far_action", "a list"), np.int8),
+        field(data, "samples", "an integer"), field(data, "tol", "a number"), field(data, "iterations", "an integer"))
+
+
+register_certificate("dynamic safe set", DynamicSafeSetCertificate, _dynamic_to_dict, _dynamic_from_dict)

@@ -88,11 +88,12 @@ def _strategy_checks(game: Game, limits, cruise_speed, strategy, claim_hub: bool
     return checks
 
 
-def _certificate_checks(game: Game, certificate) -> list[Check]:
+def _certificate_checks(game: Game, certificate, limits=None) -> list[Check]:
     kind = certificate_kind(certificate)
     if kind not in _CHECKS:
         return [Check("evader certificate", False, f"no re-verification registered for kind {kind!r}")]
-    return list(_CHECKS[kind](game, certificate))
+    check = _CHECKS[kind]
+    return list(check(game, certificate, limits) if kind in _NEEDS_LIMITS else check(game, certificate))
 
 
 def _angular(game: Game, certificate) -> list[Check]:
@@ -131,6 +132,24 @@ def _safe_set(game: Game, certificate) -> list[Check]:
 register_check("safe set", _safe_set)
 
 
+def _dynamic_safe_set(game: Game, certificate, limits) -> list[Check]:
+    from .dynamic.limits import Limits
+    from .dynamic.safeset_check import check_dynamic_safe_set
+
+    if limits is None:  # a bare certificate: check it against the acceleration it states
+        limits = Limits(certificate.max_acceleration)
+    report = check_dynamic_safe_set(game, limits, certificate)
+    if not report.ok:
+        return [Check("evader certificate", False, f"dynamic grid safe set: {report.violations[0]}")]
+    return [Check("evader certificate", True, f"dynamic grid safe set re-checked in the game (k = "
+                  f"{game.speed_ratio:.6g}, r = {game.capture_radius:g}, a = {limits.max_acceleration:g}): "
+                  f"{report.states_checked:,} safe states")]
+
+
+_NEEDS_LIMITS = {"dynamic safe set"}
+register_check("dynamic safe set", _dynamic_safe_set)
+
+
 def recheck(document: Document) -> RecheckReport:
     """Re-verify what `document` (from `kpdyn.persistence.read`) claims, for its own game."""
     if not isinstance(document, Document):
@@ -139,7 +158,7 @@ def recheck(document: Document) -> RecheckReport:
     if document.kind == "strategy":
         checks = _strategy_checks(game, document.limits, document.cruise_speed, value, False)
     elif document.kind == "evader-certificate":
-        checks = _certificate_checks(game, value)
+        checks = _certificate_checks(game, value, document.limits)
     else:
         checks = _solution_checks(document, value)
     return RecheckReport(document.source, tuple(checks))
@@ -151,7 +170,7 @@ def _solution_checks(document: Document, sol: Solution) -> list[Check]:
         if sol.evader_certificate is None:
             return [Check("evader certificate", False,
                           "the outcome 'evader' needs an evader certificate, there is none")]
-        return _certificate_checks(game, sol.evader_certificate)
+        return _certificate_checks(game, sol.evader_certificate, sol.limits)
     if sol.outcome == "undecided" and sol.strategy is not None and sol.check is not None and not sol.check.ok:
         return [Check("outcome", True, "undecided: the strategy failed its check when solved, the file claims "
                       "no win to re-verify")]

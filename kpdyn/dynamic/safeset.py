@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 from scipy import ndimage
@@ -31,10 +31,11 @@ from ..errors import InvalidInputError
 from ..game import Game
 from ..kinematic.grid import CellGrid
 from ..kinematic.regions import lane_set, paired_margins
+from ..kinematic.safeset import SafeSetResult
 from ..validation import count, positive
 from .limits import Limits
 
-__all__ = ["DynamicSafeSetCertificate", "DynamicSafeSetResult", "dynamic_safe_set", "dynamic_grids",
+__all__ = ["DynamicSafeSetCertificate", "dynamic_safe_set", "dynamic_grids",
            "estimate_dynamic_bytes"]
 
 
@@ -81,15 +82,6 @@ class DynamicSafeSetCertificate:
                 f"{self.max_acceleration:g}): the evader waits or passes and is never caught from "
                 f"{100 * self.safe_fraction:.1f} % of the position-velocity states, at anchors {list(self.anchors)}, "
                 f"for every k <= {self.speed_ratio:.6g} and acceleration <= {self.max_acceleration:g}")
-
-
-@dataclass(frozen=True, eq=False)
-class DynamicSafeSetResult:
-    success: bool
-    message: str
-    certificate: DynamicSafeSetCertificate | None
-    iterations: int
-    timings: dict = field(default_factory=dict)
 
 
 def dynamic_grids(game: Game, hx: float, hv: float) -> tuple[CellGrid, CellGrid, np.ndarray]:
@@ -177,7 +169,7 @@ def _position_reach(s1: np.ndarray, far_safe: bool, drift_radius: float, cap_rad
 
 def dynamic_safe_set(game: Game, limits: Limits, *, hx: float = 0.05, hv: float = 0.1, samples: int = 128,
                      tol: float = 1e-9, max_iterations: int = 500, memory_limit: float = 4 * 2**30,
-                     progress=None) -> DynamicSafeSetResult:
+                     progress=None) -> SafeSetResult:
     """The greatest pursuer-favourable safe set against one double-integrator pursuer.
 
     `hx`, `hv`: cell sides for positions (distance) and velocities (distance / time); `samples`:
@@ -280,11 +272,11 @@ def dynamic_safe_set(game: Game, limits: Limits, *, hx: float = 0.05, hv: float 
         if changed == 0:
             break
     else:
-        return DynamicSafeSetResult(False, f"no fixed point within max_iterations = {max_iterations} sweeps; no "
+        return SafeSetResult(False, f"no fixed point within max_iterations = {max_iterations} sweeps; no "
                                     "certificate", None, max_iterations, timings)
     timings["total"] = time.perf_counter() - start
     if not safe.any() and not far_safe.any():
-        return DynamicSafeSetResult(False, f"the safe set is empty on this grid ({sweep} sweeps)", None, sweep, timings)
+        return SafeSetResult(False, f"the safe set is empty on this grid ({sweep} sweeps)", None, sweep, timings)
     cert = DynamicSafeSetCertificate(game.speed_ratio, game.capture_radius, a, positions, velocities, valid, safe,
                                      action, far_safe, far_action, int(samples), tol, sweep)
-    return DynamicSafeSetResult(True, cert.reason, cert, sweep, timings)
+    return SafeSetResult(True, cert.reason, cert, sweep, timings)

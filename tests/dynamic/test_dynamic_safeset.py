@@ -153,3 +153,19 @@ def test_bad_inputs_are_one_line_errors():
         dynamic_safe_set(game, Limits(1.0, norm="box"))
     with pytest.raises(InvalidInputError, match="GiB"):
         dynamic_safe_set(game, Limits(1.0), hx=0.005, hv=0.01)
+
+
+def test_dynamic_certificate_round_trips_through_a_file(certificate, tmp_path):
+    from kpdyn.persistence import read, save
+    from kpdyn.recheck import recheck
+
+    game, limits, cert = certificate
+    path = save(cert, tmp_path / "dyn.json", game=game, limits=limits)
+    loaded = kpdyn.load(path)
+    assert np.array_equal(loaded.safe, cert.safe) and np.array_equal(loaded.action, np.where(cert.safe, cert.action, -1))
+    assert recheck(read(path)).ok
+    tampered = dataclasses.replace(loaded, max_acceleration=limits.max_acceleration)
+    safe = tampered.safe.copy()
+    safe[0][~safe[0] & cert.valid_velocity[None, None]] = True
+    save(dataclasses.replace(tampered, safe=safe), path, game=game, limits=limits)
+    assert not recheck(read(path)).ok
