@@ -30,6 +30,8 @@ def _parser() -> argparse.ArgumentParser:
     common.add_argument("--pursuers", type=int, required=True, help="number of pursuers m >= 1")
     common.add_argument("--evader-speed", type=float, default=1.0, help="ball speed (default 1)")
     common.add_argument("--capture-radius", type=float, default=0.0, help="capture radius (default 0)")
+    common.add_argument("--no-wait", action="store_true",
+                        help="the evader must pass at once on every arrival (default: it may wait)")
     common.add_argument("--method", choices=["general", "paper"], default="general")
     accel = _Parser(add_help=False)
     accel.add_argument("--max-acceleration", type=float, default=None,
@@ -168,7 +170,7 @@ def main(argv=None) -> int:
         if args.command == "solve":
             from .verdicts import solve
 
-            game = Game(layout, args.pursuers, args.speed, args.evader_speed, args.capture_radius)
+            game = Game(layout, args.pursuers, args.speed, args.evader_speed, args.capture_radius, not args.no_wait)
             sol = solve(game, limits=limits, method=args.method, evader=args.evader, h=args.cell_size)
             print(sol.summary())
             if args.save is not None:
@@ -194,7 +196,7 @@ def main(argv=None) -> int:
         Game(layout, args.pursuers, 1.0, args.evader_speed, args.capture_radius)  # validate early
         start = time.perf_counter()
         options = dict(tol=args.tol, evader_speed=args.evader_speed, capture_radius=args.capture_radius,
-                       method=args.method, evader=args.evader, h=args.cell_size)
+                       method=args.method, evader=args.evader, h=args.cell_size, evader_waits=not args.no_wait)
         if args.command == "curve":
             from .dynamic.curve import critical_speed_curve
 

@@ -5,6 +5,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numpy as np
+
 from .errors import InvalidInputError
 from .layout import Layout
 from .validation import count, positive
@@ -17,7 +19,9 @@ class Game:
     """A keep-away game (docs/model.md section 1).
 
     `pursuer_speed` and `evader_speed` in distance units per time unit; `capture_radius` in
-    distance units. The speed ratio is `k = pursuer_speed / evader_speed`.
+    distance units. The speed ratio is `k = pursuer_speed / evader_speed`. `evader_waits`: the
+    evader may rest at an anchor as long as it likes (default); False: it must pass at once on
+    every arrival (and at the start).
     """
 
     layout: Layout
@@ -25,6 +29,7 @@ class Game:
     pursuer_speed: float
     evader_speed: float = 1.0
     capture_radius: float = 0.0
+    evader_waits: bool = True
 
     def __post_init__(self):
         if not isinstance(self.layout, Layout):
@@ -33,6 +38,9 @@ class Game:
         object.__setattr__(self, "pursuer_speed", positive("pursuer_speed", self.pursuer_speed))
         object.__setattr__(self, "evader_speed", positive("evader_speed", self.evader_speed))
         object.__setattr__(self, "capture_radius", positive("capture_radius", self.capture_radius, allow_zero=True))
+        if not isinstance(self.evader_waits, (bool, np.bool_)):
+            raise InvalidInputError(f"evader_waits must be True or False, got {self.evader_waits!r}")
+        object.__setattr__(self, "evader_waits", bool(self.evader_waits))
 
     @property
     def speed_ratio(self) -> float:
@@ -46,4 +54,5 @@ class Game:
 
     def with_speed(self, pursuer_speed: float) -> "Game":
         """The same game with another pursuer speed."""
-        return Game(self.layout, self.pursuers, pursuer_speed, self.evader_speed, self.capture_radius)
+        return Game(self.layout, self.pursuers, pursuer_speed, self.evader_speed, self.capture_radius,
+                    self.evader_waits)

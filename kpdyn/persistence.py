@@ -82,7 +82,7 @@ def _table(d: dict) -> dict:
 def _game_dict(game: Game) -> dict:
     return {"anchors": game.layout.anchors.tolist(), "layout_name": game.layout.name, "pursuers": game.pursuers,
             "pursuer_speed": game.pursuer_speed, "evader_speed": game.evader_speed,
-            "capture_radius": game.capture_radius}
+            "capture_radius": game.capture_radius, "evader_waits": game.evader_waits}
 
 
 def _limits_dict(limits) -> dict | None:
@@ -207,7 +207,8 @@ def _points(data, key: str, m: int) -> np.ndarray:
 def _game(data) -> Game:
     layout = Layout(_points(data, "anchors", 0), field(data, "layout_name", "a string"))
     return Game(layout, field(data, "pursuers", "an integer"), field(data, "pursuer_speed", "a number"),
-                field(data, "evader_speed", "a number"), field(data, "capture_radius", "a number"))
+                field(data, "evader_speed", "a number"), field(data, "capture_radius", "a number"),
+                field(data, "evader_waits", "a boolean") if "evader_waits" in data else True)
 
 
 def _limits(data):

@@ -58,7 +58,8 @@ class SpeedCurve:
 
 def critical_speed_curve(layout: Layout, pursuers: int, accelerations, *, tol: float = 1e-3,
                          capture_radius: float = 0.02, evader_speed: float = 1.0, method: str = "general",
-                         progress=None, evader: str = "auto", h: float | None = None) -> SpeedCurve:
+                         progress=None, evader: str = "auto", h: float | None = None,
+                         evader_waits: bool = True) -> SpeedCurve:
     """Dynamic brackets of `k*` at each acceleration (distance / time^2) and the kinematic one.
 
     `evader` and `h` choose the evader certificates (see `kpdyn.kinematic.critical_speed`); they
@@ -73,7 +74,8 @@ def critical_speed_curve(layout: Layout, pursuers: int, accelerations, *, tol: f
     if not len(acc) or not np.all(np.isfinite(acc)) or np.any(acc <= 0):
         raise InvalidInputError(f"accelerations must be a non-empty list of finite values > 0, got {accelerations!r}")
     start = time.perf_counter()
-    options = dict(tol=tol, capture_radius=capture_radius, evader_speed=evader_speed, method=method)
+    options = dict(tol=tol, capture_radius=capture_radius, evader_speed=evader_speed, method=method,
+                   evader_waits=evader_waits)
     kin = kinematic_critical_speed(layout, pursuers, evader=evader, h=h, **options)
     if progress is not None:
         progress(math.inf, kin)

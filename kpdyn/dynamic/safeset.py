@@ -251,6 +251,8 @@ def dynamic_safe_set(game: Game, limits: Limits, *, hx: float = 0.05, hv: float 
             padded[1:-1, 1:-1] = bad
             if not far_good:  # the far state, next to every border cell
                 padded[border] = valid
+            if not game.evader_waits:  # the evader never waits: only good states are safe
+                padded[:] = True
             labels, _ = ndimage.label(padded, structure=structure)
             caught = np.unique(labels[1:-1, 1:-1][capture[s] & bad])
             caught = caught[caught > 0]
@@ -278,5 +280,6 @@ def dynamic_safe_set(game: Game, limits: Limits, *, hx: float = 0.05, hv: float 
     if not safe.any() and not far_safe.any():
         return SafeSetResult(False, f"the safe set is empty on this grid ({sweep} sweeps)", None, sweep, timings)
     cert = DynamicSafeSetCertificate(game.speed_ratio, game.capture_radius, a, positions, velocities, valid, safe,
-                                     action, far_safe, far_action, int(samples), tol, sweep)
+                                     action, far_safe, far_action, int(samples), tol, sweep,
+                                     evader_waits=game.evader_waits)
     return SafeSetResult(True, cert.reason, cert, sweep, timings)

@@ -132,6 +132,8 @@ def check_dynamic_safe_set(game: Game, limits, certificate, *, tol: float = 1e-9
         if (safe[s] & capture).any():
             report(f"anchor {s}: a capture state is marked safe")
         waiting = safe[s] & (action[s] == -1)
+        if (waiting.any() or (far_safe[s] and far_action[s] == -1)) and not (cert.evader_waits and game.evader_waits):
+            report(f"anchor {s}: a safe state waits, but the evader may not wait in this check")
         if waiting.any():
             closed = ndimage.minimum_filter(safe[s] | ~valid[None, None], size=3, mode="constant", cval=bool(far_safe[s]))
             if (waiting & ~closed).any():

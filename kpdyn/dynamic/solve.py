@@ -120,19 +120,21 @@ def critical_speed(layout: Layout, pursuers: int, limits: Limits, **options) -> 
     ladder = options.pop("cruise_ladder", CRUISE_LADDER)
     evader, h = options.get("evader", "auto"), options.get("h")
     capture_radius, evader_speed = options.get("capture_radius", 0.0), options.get("evader_speed", 1.0)
+    waits = options.get("evader_waits", True)
     tol, k_max = options.get("tol", 1e-3), options.get("k_max", 2.0)
     known = options.pop("known_low", None)
     if known is None:
         low, cert, _, _ = evader_low(layout, pursuers, evader=evader, h=h, tol=tol, k_max=k_max,
-                                     evader_speed=evader_speed, capture_radius=capture_radius)
+                                     evader_speed=evader_speed, capture_radius=capture_radius, evader_waits=waits)
         known = (low, cert)
-    probe_game = Game(layout, pursuers, max(known[0], tol) * evader_speed, evader_speed, capture_radius)
+    probe_game = Game(layout, pursuers, max(known[0], tol) * evader_speed, evader_speed, capture_radius, waits)
     if uses_dynamic_grid(evader, probe_game, limits):
         def certify(game):
             return dynamic_grid_certificate(game, limits, "grid")
 
         k, dyn_cert, _ = grid_speed_bound(layout, pursuers, low=known[0], high=k_max, tol=max(tol, 0.01),
-                                          evader_speed=evader_speed, capture_radius=capture_radius, certify=certify)
+                                          evader_speed=evader_speed, capture_radius=capture_radius, certify=certify,
+                                          evader_waits=waits)
         if dyn_cert is not None and k > known[0]:
             known = (k, dyn_cert)
 

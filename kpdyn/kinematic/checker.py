@@ -57,6 +57,8 @@ def intercepts(game: Game, source: int, target: int, point, slack: float) -> boo
 def check_nodes(game: Game, strategy, *, closes_in, held, response, tol: float) -> CheckReport:
     """The checks common to every motion model: shapes, ranks, anchors, labels and the hub.
 
+    With `game.evader_waits` False a node of rank > 0 may have no reposition: the evader leaves
+    at once, so every lane must be blocked or answered from the node itself.
     The model supplies `closes_in(s, x, slack) -> [problem, ...]` for a rank-0 node,
     `held(s, t, x, y, slack) -> bool` for a lane through a reposition `x -> y`, and
     `response(s, t, x, y, z) -> problem | None` for a response node `z` (`x, y, z` are `(m, 2)`).
@@ -74,22 +76,25 @@ def check_nodes(game: Game, strategy, *, closes_in, held, response, tol: float) 
             bad.append(f"{where}: positions must be finite ({m}, 2), got shape {x.shape}")
             continue
         s = node.anchor
-        if node.reposition is None:
+        if node.reposition is None and (node.rank == 0 or game.evader_waits):
             if node.rank != 0:
                 bad.append(f"{where}: no reposition but rank {node.rank} != 0")
             bad += [f"{where}: {problem}" for problem in closes_in(s, x, slack)]
             continue
-        edges += 1
-        y_id = node.reposition
-        if not 0 <= y_id < len(nodes):
-            bad.append(f"{where}: reposition to missing node {y_id}")
-            continue
-        target = nodes[y_id]
-        y = np.asarray(target.positions, float)
-        if target.anchor != s:
-            bad.append(f"{where}: reposition to node {y_id} at another anchor {target.anchor}")
-        if not target.rank < node.rank:
-            bad.append(f"{where}: reposition to node {y_id} of rank {target.rank}, not lower")
+        if node.reposition is None:  # an evader that may not wait leaves at once: no move, x = y
+            y = x
+        else:
+            edges += 1
+            y_id = node.reposition
+            if not 0 <= y_id < len(nodes):
+                bad.append(f"{where}: reposition to missing node {y_id}")
+                continue
+            target = nodes[y_id]
+            y = np.asarray(target.positions, float)
+            if target.anchor != s:
+                bad.append(f"{where}: reposition to node {y_id} at another anchor {target.anchor}")
+            if not target.rank < node.rank:
+                bad.append(f"{where}: reposition to node {y_id} of rank {target.rank}, not lower")
         for t in (t for t in range(n) if t != s):
             if held(s, t, x, y, slack):
                 continue

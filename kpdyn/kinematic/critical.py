@@ -40,7 +40,7 @@ class SpeedBracket:
 def critical_speed(layout: Layout, pursuers: int, *, tol: float = 1e-3, evader_speed: float = 1.0,
                    capture_radius: float = 0.0, method: str = "general", k_max: float = 2.0,
                    scan: int = 4, progress=None, solver=None, evader: str = "auto", h: float | None = None,
-                   known_low=None, **solve_options) -> SpeedBracket:
+                   known_low=None, evader_waits: bool = True, **solve_options) -> SpeedBracket:
     """Bracket the critical speed ratio of `layout` with `pursuers` pursuers.
 
     `low` is the evader certificate's bound. `high` is found by probing upwards from `low`
@@ -58,18 +58,20 @@ def critical_speed(layout: Layout, pursuers: int, *, tol: float = 1e-3, evader_s
     `"angular"`; `"grid"`: the grid alone). `known_low = (k, certificate)` reuses an evader
     certificate found earlier for the same layout, pursuers and capture radius (it holds for every
     motion model no stronger than the kinematic pursuers) instead of searching again.
+    `evader_waits=False`: the evader must pass at once on every arrival (see `Game`).
     """
     tol, scan = fraction("tol", tol), count("scan", scan, 0)
     check_evader_method(evader)
     start = time.perf_counter()
-    base = Game(layout, pursuers, 1.0 * evader_speed, evader_speed, capture_radius)
+    base = Game(layout, pursuers, 1.0 * evader_speed, evader_speed, capture_radius, evader_waits)
     probes = []
     timings = {}
     if known_low is not None:
         low, cert = known_low
     else:
         low, cert, grid_probes, seconds = evader_low(layout, pursuers, evader=evader, h=h, tol=tol, k_max=k_max,
-                                                     evader_speed=evader_speed, capture_radius=capture_radius)
+                                                     evader_speed=evader_speed, capture_radius=capture_radius,
+                                                     evader_waits=evader_waits)
         probes.extend((k, outcome, 0.0) for k, outcome, _ in grid_probes)
         timings["evader certificate"] = seconds
 

@@ -63,7 +63,7 @@ def grid_certificate(game: Game, evader: str, *, h=None, memory_limit: float = M
         need = estimate_bytes(game, h)
         if need > memory_limit:
             return None, f"grid certificate skipped: h = {h:g} needs about {need / 2**30:.1f} GiB"
-    result = safe_set(game, h=h, memory_limit=memory_limit, progress=progress)
+    result = safe_set(game, h=h, evader_waits=game.evader_waits, memory_limit=memory_limit, progress=progress)
     if not result.success:
         return None, result.message
     report = check_safe_set(game, result.certificate)
@@ -74,7 +74,7 @@ def grid_certificate(game: Game, evader: str, *, h=None, memory_limit: float = M
 
 def grid_speed_bound(layout: Layout, pursuers: int, *, low: float, high: float, tol: float,
                      evader_speed: float = 1.0, capture_radius: float = 0.0, h=None,
-                     memory_limit: float = MEMORY_LIMIT, progress=None, certify=None):
+                     memory_limit: float = MEMORY_LIMIT, progress=None, certify=None, evader_waits: bool = True):
     """Largest speed ratio in `(low, high]` found (by bisection to `tol`) at which a checked grid
     certificate exists: `(k, certificate, probes)`, or `(low, None, probes)`.
 
@@ -90,7 +90,7 @@ def grid_speed_bound(layout: Layout, pursuers: int, *, low: float, high: float, 
     lo, hi = low, high
     while hi - lo > tol:
         k = 0.5 * (lo + hi)
-        cert, message = certify(Game(layout, pursuers, k * evader_speed, evader_speed, capture_radius))
+        cert, message = certify(Game(layout, pursuers, k * evader_speed, evader_speed, capture_radius, evader_waits))
         probes.append((k, "evader" if cert is not None else "undecided", message))
         if progress is not None:
             progress(k, cert)
@@ -102,7 +102,7 @@ def grid_speed_bound(layout: Layout, pursuers: int, *, low: float, high: float, 
 
 
 def evader_low(layout: Layout, pursuers: int, *, evader: str, h, tol: float, k_max: float,
-               evader_speed: float = 1.0, capture_radius: float = 0.0):
+               evader_speed: float = 1.0, capture_radius: float = 0.0, evader_waits: bool = True):
     """The best kinematic evader bound `evader` allows: `(low, certificate, probes, seconds)`.
 
     The angular bound first (`"auto"`, `"angular"`), then, where `uses_grid` says so, the grid
@@ -119,7 +119,8 @@ def evader_low(layout: Layout, pursuers: int, *, evader: str, h, tol: float, k_m
     probes = ()
     if uses_grid(evader, pursuers, capture_radius, bracket=True):
         k, grid_cert, probes = grid_speed_bound(layout, pursuers, low=low, high=min(k_max, SPEED_CEILING), tol=tol,
-                                                evader_speed=evader_speed, capture_radius=capture_radius, h=h)
+                                                evader_speed=evader_speed, capture_radius=capture_radius, h=h,
+                                                evader_waits=evader_waits)
         if grid_cert is not None and k > low:
             low, cert = k, grid_cert
     return low, cert, probes, time.perf_counter() - start

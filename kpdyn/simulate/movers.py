@@ -110,7 +110,8 @@ class DynamicMover:
     def __init__(self, game: Game, limits, radius: float):
         self.game, self.limits, self.radius = game, limits, radius
         self.speed, self.accel = game.pursuer_speed, limits.max_acceleration
-        self._one = Game(game.layout, 1, game.pursuer_speed, game.evader_speed, game.capture_radius)
+        self._one = Game(game.layout, 1, game.pursuer_speed, game.evader_speed, game.capture_radius,
+                         game.evader_waits)
         self._moves: dict = {}
         self.planned = 0  # Ruckig plans made (cache misses)
 

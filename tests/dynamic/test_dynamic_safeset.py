@@ -69,7 +69,7 @@ def test_inertia_saves_the_evader_above_the_kinematic_critical_speed(certificate
     game, limits, cert = certificate
     assert kpdyn.solve(game, evader="none").outcome == "pursuers"  # kinematically the pursuers win
     assert check_dynamic_safe_set(game, limits, cert).ok
-    sol = kpdyn.solve(game, limits=limits)
+    sol = kpdyn.solve(game, limits=limits, cruise_ladder=(1.0,))
     assert sol.outcome == "evader" and sol.evader_certificate.kind == "dynamic safe set"
 
 

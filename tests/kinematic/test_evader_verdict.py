@@ -52,12 +52,14 @@ def test_dynamic_verdicts_reuse_the_kinematic_evader_certificate():
 
 
 def test_the_cruise_ladder_never_turns_a_slower_evader_win_into_a_verdict():
-    # k = 0.63 has no grid certificate of its own, but 0.9 * 0.63 and lower do: a dynamic solve
-    # at k = 0.63 must not report the slower cruise game's evader win
-    game = kpdyn.Game(SQUARE, 1, 0.63, capture_radius=0.05)
+    # k = 0.609 lies inside the kinematic bracket [0.6074, 0.6114]: no grid certificate of its own,
+    # but 0.9 * 0.609 has one. At a = 1000 the dynamic grid is not tried (a L / v_e^2 > 20) and the
+    # ladder's slower cruise games must not lend their evader win to this game
+    game = kpdyn.Game(SQUARE, 1, 0.609, capture_radius=0.05)
     assert kpdyn.solve(game, evader="grid").outcome != "evader"
-    assert kpdyn.solve(game.with_speed(0.63 * 0.9), evader="grid").outcome == "evader"
-    assert kpdyn.solve(game, limits=Limits(0.5)).outcome != "evader"
+    assert kpdyn.solve(game.with_speed(0.609 * 0.9), evader="grid").outcome == "evader"
+    sol = kpdyn.solve(game, limits=Limits(1000.0), cruise_ladder=(1.0, 0.9))
+    assert sol.outcome != "evader"
 
 
 def test_unknown_evader_method_is_refused():
@@ -97,3 +99,30 @@ def test_three_pursuers_on_the_grid_is_a_one_line_error(capsys):
     code = main(["solve", "--layout", "regular:6", "--pursuers", "3", "--speed", "0.1", "--evader", "grid"])
     err = capsys.readouterr().err
     assert code == 2 and "pursuers must be <= 2" in err
+
+
+def test_an_evader_that_may_not_wait():
+    with pytest.raises(InvalidInputError, match="evader_waits"):
+        kpdyn.Game(SQUARE, 1, 0.5, evader_waits="no")
+    waits = kpdyn.critical_speed(SQUARE, 1, capture_radius=0.05, tol=2e-3)
+    hurried = kpdyn.critical_speed(SQUARE, 1, capture_radius=0.05, tol=2e-3, evader_waits=False)
+    cert = hurried.low_certificate
+    assert cert.kind == "safe set" and not cert.evader_waits and (cert.action[cert.safe] >= 0).all()
+    assert hurried.low <= waits.low + 2e-3 and hurried.low <= hurried.high
+    game = kpdyn.Game(SQUARE, 1, hurried.low, capture_radius=0.05, evader_waits=False)
+    assert check_safe_set(game, cert).ok
+    # a certificate in which the evader waits proves nothing about an evader that may not
+    assert not check_safe_set(kpdyn.Game(SQUARE, 1, 0.5, capture_radius=0.05, evader_waits=False),
+                              waits.low_certificate).ok
+    # a strategy that beats a waiting evader beats one that may not wait
+    sol = kpdyn.solve(kpdyn.Game(kpdyn.regular_polygon(5), 2, 0.35))
+    assert kpdyn.check_strategy(kpdyn.Game(kpdyn.regular_polygon(5), 2, 0.35, evader_waits=False), sol.strategy).ok
+
+
+def test_no_wait_round_trips_through_a_file(tmp_path):
+    game = kpdyn.Game(SQUARE, 1, 0.45, capture_radius=0.05, evader_waits=False)
+    sol = kpdyn.solve(game)
+    assert sol.outcome == "evader"
+    path = kpdyn.save(sol, tmp_path / "s.json")
+    assert kpdyn.load(path).game.evader_waits is False
+    assert main(["check", str(path)]) == 0
