@@ -45,22 +45,23 @@ def _free(game, a, cert, s, t, states, eps):
     rho_x = cert.positions.h / math.sqrt(2.0)
     rho_w = cert.velocities.h / math.sqrt(2.0)
     xc, wc = _centres(cert.positions), _centres(cert.velocities)
-    ok = np.ones(len(states), bool)
+    # the speed cap alone: the cell misses the kinematic region (hull of two discs) at every time
+    ok = hull_distance(xc[states[:, 0], states[:, 1]], p[s], r, p[t], r + v * T) > rho_x + eps
+    rest = np.flatnonzero(~ok)
     taus = np.linspace(0.0, T, cert.samples + 1)
-    for chunk in range(0, len(states), 20000):
-        idx = states[chunk:chunk + 20000]
+    for chunk in range(0, len(rest), 20000):
+        sel = rest[chunk:chunk + 20000]
+        idx = states[sel]
         c = xc[idx[:, 0], idx[:, 1]]
         w = wc[idx[:, 2], idx[:, 3]]
         lip = ve + np.maximum(np.hypot(w[:, 0], w[:, 1]) + rho_w + a * T, v)
         need = lip * (T / cert.samples) / 2 + eps
         rel = p[s][None, None, :] + taus[None, :, None] * ball_v[None, None, :] - c[:, None, :]
-        capped = np.linalg.norm(rel, axis=-1) - rho_x - v * taus[None, :] - r
-        drift = np.linalg.norm(rel - taus[None, :, None] * w[:, None, :], axis=-1) - rho_x - rho_w * taus[None, :] \
-            - 0.5 * a * taus[None, :] ** 2 - r
-        ok[chunk:chunk + 20000] = (np.maximum(capped, drift) > need[:, None]).all(axis=1)
-    # the speed cap alone: the cell misses the kinematic region (hull of two discs) at every time
-    kinematic = hull_distance(xc[states[:, 0], states[:, 1]], p[s], r, p[t], r + v * T) > rho_x + eps
-    return ok | kinematic
+        capped = np.hypot(rel[..., 0], rel[..., 1]) - rho_x - v * taus[None, :] - r
+        moved = rel - taus[None, :, None] * w[:, None, :]
+        drift = np.hypot(moved[..., 0], moved[..., 1]) - rho_x - rho_w * taus[None, :] - 0.5 * a * taus[None, :] ** 2 - r
+        ok[sel] = (np.maximum(capped, drift) > need[:, None]).all(axis=1)
+    return ok
 
 
 def _arrival(cert, safe_t, far_t, v, a, T, eps, valid):
