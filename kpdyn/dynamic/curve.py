@@ -5,14 +5,16 @@ the inner regions and the reaches of `model` grow with the acceleration, so a st
 checker accepts at acceleration `a` is accepted at every `a' > a`, and by the kinematic checker.
 The curve therefore carries each certified `high` upwards in acceleration. It does so only after
 re-checking that strategy under the larger acceleration (and the kinematic game), so every
-reported `high` is backed by a strategy checked for exactly its own setting.
+reported `high` is backed by a strategy checked for exactly its own setting. Evader lows go the
+other way: a position-velocity certificate at acceleration `a` is re-checked at each smaller
+acceleration and carried down, so `low(a)` never increases with `a` either.
 """
 
 from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -20,9 +22,11 @@ from ..errors import InvalidInputError
 from ..kinematic.checker import check_strategy as kinematic_check
 from ..kinematic.critical import SpeedBracket
 from ..kinematic.critical import critical_speed as kinematic_critical_speed
+from ..game import Game
 from ..layout import Layout
 from .checker import check_strategy
 from .limits import Limits
+from .safeset_check import check_dynamic_safe_set
 from .solve import critical_speed
 
 __all__ = ["SpeedCurve", "critical_speed_curve"]
@@ -99,6 +103,17 @@ def critical_speed_curve(layout: Layout, pursuers: int, accelerations, *, tol: f
     kin_high = kin.high
     if best is not None and best[0] < kin_high and kinematic_check(best[1].game, best[1].strategy).ok:
         kin_high = best[0]
+    low = np.array([b.low for b in brackets])
+    # an evader certificate at acceleration a holds at every a' < a: carry lows downwards, after
+    # re-checking a position-velocity certificate at the smaller acceleration
+    for i in range(len(acc) - 2, -1, -1):
+        if low[i + 1] > low[i]:
+            cert = brackets[i + 1].low_certificate
+            game = Game(layout, pursuers, low[i + 1] * evader_speed, evader_speed, capture_radius, evader_waits)
+            if getattr(cert, "kind", "") != "dynamic safe set" or check_dynamic_safe_set(
+                    game, Limits(float(acc[i])), cert).ok:
+                low[i] = low[i + 1]
+                brackets[i] = replace(brackets[i], low=low[i], low_certificate=cert)
     dimensionless = acc * layout.shortest_lane / evader_speed ** 2
-    return SpeedCurve(acc, dimensionless, np.array([b.low for b in brackets]), high, carried, tuple(brackets),
+    return SpeedCurve(acc, dimensionless, low, high, carried, tuple(brackets),
                       kin, kin_high, {"total": time.perf_counter() - start})
