@@ -255,3 +255,14 @@ def test_grid_limits_are_refused_up_front():
 def test_a_capped_iteration_gives_no_certificate():
     result = safe_set(kpdyn.Game(kpdyn.regular_polygon(4), 1, 0.69, capture_radius=0.05), h=0.01, max_iterations=1)
     assert not result.success and result.certificate is None and "max_iterations" in result.message
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("n, h", [(5, 0.002), (6, 0.003), (7, 0.002)])
+def test_grid_alone_reaches_cos_pi_over_n_at_fine_cells(n, h):
+    from kpdyn.kinematic.evader_verdict import grid_speed_bound
+
+    k_star = math.cos(math.pi / n)
+    low, cert, _ = grid_speed_bound(kpdyn.regular_polygon(n), 1, low=0.0, high=1.0, tol=1e-3, h=h)
+    assert cert is not None and k_star - 0.005 <= low <= k_star
+    assert check_safe_set(kpdyn.Game(kpdyn.regular_polygon(n), 1, low), cert).ok
