@@ -121,10 +121,6 @@ def _check_command(args) -> int:
     return 0 if report.ok else 1
 
 
-def _progress(k, sol):
-    print(f"  probe k = {k:.6f}: {sol.outcome}", file=sys.stderr, flush=True)
-
-
 def _limits(args):
     if getattr(args, "max_acceleration", None) is None:
         return None
@@ -141,7 +137,7 @@ def _accelerations(text: str) -> list[float]:
 
 
 # the API names fields (`pursuer_speed`); where the CLI is the caller, the message names the flag
-_FLAGS = {"pursuers": "--pursuers", "pursuer_speed": "--speed", "evader_speed": "--evader-speed",
+_FLAGS = {"layout": "--layout", "pursuers": "--pursuers", "pursuer_speed": "--speed", "evader_speed": "--evader-speed",
           "capture_radius": "--capture-radius", "max_acceleration": "--max-acceleration",
           "max_jerk": "--max-jerk", "tol": "--tol", "scan": "--scan", "h": "--cell-size"}
 
@@ -169,7 +165,7 @@ def main(argv=None) -> int:
             from .verdicts import solve
 
             game = Game(layout, args.pursuers, args.speed, args.evader_speed, args.capture_radius)
-            sol = solve(game, limits=limits, method=args.method, evader=args.evader, h=args.cell_size)
+            sol = solve(game, limits=limits, method=args.method, evader=args.evader, h=args.cell_size, progress=True)
             print(sol.summary())
             if args.save is not None:
                 from .persistence import save
@@ -208,7 +204,7 @@ def main(argv=None) -> int:
             return 0
         from .verdicts import critical_speed
 
-        b = critical_speed(layout, args.pursuers, limits=limits, progress=_progress, scan=args.scan, **options)
+        b = critical_speed(layout, args.pursuers, limits=limits, progress=True, scan=args.scan, **options)
         print(f"critical speed ratio k* in [{b.low:.6f}, {b.high:.6f}]")
         print(b.message)
         print(f"time: {time.perf_counter() - start:.2f} s, {len(b.probes)} solves")

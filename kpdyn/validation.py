@@ -9,7 +9,7 @@ import numpy as np
 
 from .errors import InvalidInputError
 
-__all__ = ["number", "positive", "fraction", "count", "pursuer_points"]
+__all__ = ["number", "positive", "fraction", "count", "pursuer_points", "pursuer_count", "searchable", "MAX_ANCHORS"]
 
 
 def number(name: str, value) -> float:
@@ -57,3 +57,42 @@ def pursuer_points(name: str, value, m: int) -> np.ndarray:
         j = int(np.argwhere(~np.isfinite(a))[0][0])
         raise InvalidInputError(f"{name}[{j}] is not finite: {a[j].tolist()}")
     return a
+
+
+# The pursuer side of `solve` (formations, synthesis) cannot use more pursuers than lanes: a
+# formation puts at most one pursuer on each group of lanes, and spare pursuers only double one.
+# Its cost grows with the number of anchors n: the partition search of a formation against the
+# L = 2 floor(n/2) ceil(n/2) lanes of the widest cut holds an (L, L, n(n-1)) margin array (8 bytes
+# each, over 2 GiB from n = 32 when m >= 2), and the lane-pair tables hold (n(n-1))^2 entries
+# filled in Python (m = 1 took 15 s at n = 14 and 42 s at n = 20, growing about as n^3.3).
+MAX_ANCHORS = 64
+MAX_PARTITION_BYTES = 2 * 2**30
+
+
+def partition_bytes(n: int) -> int:
+    """Bytes of the largest margin array the partition search builds for `n` anchors (m >= 2)."""
+    lanes = 2 * (n // 2) * ((n + 1) // 2)
+    return 8 * lanes * lanes * n * (n - 1)
+
+
+def pursuer_count(n: int, m: int) -> None:
+    """Refuse `m > n(n-1)` pursuers for `n` anchors: the formation search can use at most one per lane."""
+    if m > n * (n - 1):
+        raise InvalidInputError(
+            f"pursuers must be at most n(n-1) = {n * (n - 1)} for {n} anchors (a formation uses at most one "
+            f"pursuer per lane, and with m >= n - 1 = {n - 1} the pursuers win for every k > 0, the paper's "
+            f"theorem 2), got {m}")
+
+
+def searchable(n: int, m: int) -> None:
+    """Refuse a pursuer-strategy search that cannot finish: `n > MAX_ANCHORS`, or, for `m >= 2`,
+    a partition search whose margin array would exceed `MAX_PARTITION_BYTES`."""
+    if n > MAX_ANCHORS:
+        raise InvalidInputError(
+            f"layout has {n} anchors; the pursuer-strategy search handles at most {MAX_ANCHORS} (its lane-pair "
+            f"tables grow as n^4 and its run time about as n^3.3: 42 s at n = 20)")
+    if m >= 2 and partition_bytes(n) > MAX_PARTITION_BYTES:
+        raise InvalidInputError(
+            f"layout has {n} anchors; with {m} pursuers the formation search needs {partition_bytes(n) / 2**30:.1f} "
+            f"GiB for its widest cut (more than {MAX_PARTITION_BYTES / 2**30:.0f} GiB from n = 32): use n <= 31 "
+            f"or one pursuer")

@@ -2,31 +2,65 @@
 
 from __future__ import annotations
 
+from .errors import InvalidInputError
 from .game import Game
 from .layout import Layout
 
 __all__ = ["solve", "critical_speed"]
 
 
-def solve(game: Game, *, limits=None, **options):
-    """Certified verdict for `game`; with `limits` (a `kpdyn.dynamic.Limits`) for
-    acceleration-bounded pursuers. Options: `method`, `tol`, `max_rounds`."""
+def _dynamic_only(limits, cruise_ladder):
+    if limits is None and cruise_ladder is not None:
+        raise InvalidInputError(f"cruise_ladder applies to the dynamic game only (give limits), got {cruise_ladder!r}")
+    return {} if cruise_ladder is None else {"cruise_ladder": cruise_ladder}
+
+
+def solve(game: Game, *, limits=None, method: str = "general", tol: float = 1e-9, max_rounds: int = 16,
+          evader: str = "auto", h: float | None = None, progress=None, cruise_ladder=None):
+    """Certified verdict for `game`, a `kpdyn.Solution`; with `limits` (a `kpdyn.Limits`) for
+    acceleration-bounded pursuers (`kpdyn.dynamic.solve`), else the kinematic game
+    (`kpdyn.kinematic.solve`, which documents every option).
+
+    `method`: "general" or "paper"; `tol`: least blocking margin, relative to the layout diameter,
+    in (0, 1); `max_rounds` (>= 1): highest rank of the strategy; `evader`: "auto", "angular",
+    "grid" or "none", with grid cell side `h` (distance units); `progress`: None, True (lines on
+    stderr for a long run) or `progress(phase, seconds)`; `cruise_ladder` (dynamic game only):
+    fractions of the pursuer speed to try when full speed is not certified.
+
+    Refused up front (`InvalidInputError`): more than `n(n-1)` pursuers for `n` anchors, and a
+    pursuer-strategy search beyond `n = 64` anchors (`n = 31` with two or more pursuers).
+    """
+    ladder = _dynamic_only(limits, cruise_ladder)
+    options = dict(method=method, tol=tol, max_rounds=max_rounds, evader=evader, h=h, progress=progress)
     if limits is None:
         from .kinematic.solve import solve as kinematic
 
         return kinematic(game, **options)
     from .dynamic.solve import solve as dynamic
 
-    return dynamic(game, limits, **options)
+    return dynamic(game, limits, **options, **ladder)
 
 
-def critical_speed(layout: Layout, pursuers: int, *, limits=None, **options):
-    """Certified bracket of the critical speed ratio; with `limits` for the dynamic game.
-    Options: `tol`, `capture_radius`, `evader_speed`, `method`, `progress`, `k_max`, `scan`."""
+def critical_speed(layout: Layout, pursuers: int, *, limits=None, tol: float = 1e-3, evader_speed: float = 1.0,
+                   capture_radius: float = 0.0, method: str = "general", k_max: float = 2.0, scan: int = 4,
+                   progress=None, evader: str = "auto", h: float | None = None, max_rounds: int = 16,
+                   cruise_ladder=None):
+    """Certified bracket `kpdyn.SpeedBracket` of the critical speed ratio k* of `layout` with
+    `pursuers` pursuers; with `limits` for the dynamic game (`kpdyn.dynamic.critical_speed`), else
+    the kinematic one (`kpdyn.kinematic.critical_speed`, which documents the search).
+
+    `tol`: bracket resolution in (0, 1); `evader_speed`, `capture_radius`: as in `kpdyn.Game`;
+    `method`, `evader`, `h`, `max_rounds`: as in `solve`; `k_max`: highest speed ratio probed;
+    `scan`: probes below the bisected bracket; `progress`: None, True (lines on stderr for a long
+    run) or `progress(k, solution)` after each probe; `cruise_ladder`: dynamic game only.
+    """
+    ladder = _dynamic_only(limits, cruise_ladder)
+    options = dict(tol=tol, evader_speed=evader_speed, capture_radius=capture_radius, method=method, k_max=k_max,
+                   scan=scan, progress=progress, evader=evader, h=h, max_rounds=max_rounds)
     if limits is None:
         from .kinematic.critical import critical_speed as kinematic
 
         return kinematic(layout, pursuers, **options)
     from .dynamic.solve import critical_speed as dynamic
 
-    return dynamic(layout, pursuers, limits, **options)
+    return dynamic(layout, pursuers, limits, **options, **ladder)

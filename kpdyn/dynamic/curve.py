@@ -47,6 +47,13 @@ class SpeedCurve:
     kinematic_high: float
     timings: dict = field(default_factory=dict)
 
+    def __repr__(self) -> str:
+        return (f"SpeedCurve({len(self.accelerations)} accelerations {self.accelerations.min():g}..."
+                f"{self.accelerations.max():g}, kinematic [{self.kinematic.low:.4f}, {self.kinematic_high:.4f}])")
+
+    def __str__(self) -> str:
+        return self.table()
+
     def table(self) -> str:
         """An aligned text table of the curve."""
         rows = [f"{'a':>10} {'a L/ve^2':>10} {'low':>8} {'high':>8} {'carried':>8}"]

@@ -8,17 +8,21 @@ kinematic game stays valid: bounded acceleration only weakens the pursuers.
 
 from __future__ import annotations
 
+import time
 from dataclasses import replace
 
 from ..errors import InvalidInputError
 from ..game import Game
 from ..kinematic.critical import SpeedBracket
+from ..kinematic.critical import check_bracket_options as _check_bracket_options
 from ..kinematic.critical import critical_speed as _kinematic_critical_speed
 from ..kinematic.evader_verdict import angular_certificate, check_evader_method, evader_low, grid_certificate
 from ..kinematic.evader_verdict import grid_speed_bound
 from .evader import dynamic_grid_certificate, uses_dynamic_grid
 from ..kinematic.solve import Solution, solve_with
 from ..layout import Layout
+from ..progress import reporter
+from ..validation import number, pursuer_count
 from .checker import check_strategy
 from .interception import inner_lanes
 from .limits import Limits
@@ -41,16 +45,38 @@ def _limits(limits) -> Limits:
 CRUISE_LADDER = (1.0, 0.9, 0.8, 0.7)
 
 
-def _solve_at(game: Game, limits: Limits, method: str, tol: float, max_rounds: int, evader: str, h) -> Solution:
+def _solve_at(game: Game, limits: Limits, method: str, tol: float, max_rounds: int, evader: str, h,
+              progress=None) -> Solution:
+    t0 = time.perf_counter()
     model = DynamicModel(game, limits)
     lanes = inner_lanes(game, limits, delay=model.delay)
-    return solve_with(game, method=method, tol=tol, max_rounds=max_rounds, lanes=lanes, model=model,
-                      checker=lambda g, strategy: check_strategy(g, limits, strategy), limits=limits,
-                      evader=evader, h=h)
+    seconds = time.perf_counter() - t0
+    if progress is not None:
+        progress("inner regions", seconds)
+    sol = solve_with(game, method=method, tol=tol, max_rounds=max_rounds, lanes=lanes, model=model,
+                     checker=lambda g, strategy: check_strategy(g, limits, strategy), limits=limits,
+                     evader=evader, h=h, progress=progress)
+    return replace(sol, timings={"inner regions": seconds, **sol.timings})
+
+
+def _timed(timings, phase, progress, work):
+    t0 = time.perf_counter()
+    value = work()
+    timings[phase] = timings.get(phase, 0.0) + time.perf_counter() - t0
+    if progress is not None:
+        progress(phase, timings[phase])
+    return value
+
+
+def _rung_timings(timings, fraction, sol):
+    """Fold one cruise rung's phase timings into the solve's (`cruise 0.9: synthesis` ...)."""
+    prefix = "" if fraction == 1.0 else f"cruise {fraction:g}: "
+    for phase, seconds in sol.timings.items():
+        timings[prefix + phase] = timings.get(prefix + phase, 0.0) + seconds
 
 
 def solve(game: Game, limits: Limits, *, method: str = "general", tol: float = 1e-9, max_rounds: int = 16,
-          cruise_ladder=CRUISE_LADDER, evader: str = "auto", h: float | None = None) -> Solution:
+          cruise_ladder=CRUISE_LADDER, evader: str = "auto", h: float | None = None, progress=None) -> Solution:
     """Decide `game` for pursuers bounded by `limits` (see `kpdyn.kinematic.solve` for the options).
 
     Needs `game.capture_radius > 0` to certify a pursuer win (see `model`); with `r = 0` the
@@ -65,46 +91,68 @@ def solve(game: Game, limits: Limits, *, method: str = "general", tol: float = 1
     The evader certificates (`evader`, `h`: see `kpdyn.kinematic.solve`) are the kinematic ones,
     valid here because bounded acceleration only weakens the pursuers. They are tried in the game
     itself only, never in a slower cruise game (an evader win there says nothing about this one).
+
+    `progress` as in `kpdyn.kinematic.solve`; `solution.timings` holds every phase, those of a
+    slower cruise rung prefixed `cruise 0.9: `.
     """
     if not isinstance(game, Game):
         raise InvalidInputError(f"game must be a kpdyn.Game, got {type(game).__name__}")
     limits = _limits(limits)
-    ladder = tuple(float(f) for f in cruise_ladder)
-    if not ladder or any(not 0 < f <= 1 for f in ladder):
-        raise InvalidInputError(f"cruise_ladder must hold fractions in (0, 1], got {cruise_ladder!r}")
+    ladder = _ladder(cruise_ladder)
     check_evader_method(evader)
+    pursuer_count(game.layout.n, game.pursuers)
+    report = reporter(progress)
+    timings = {}
     if game.capture_radius <= 0:
-        cert = angular_certificate(game, evader)
+        cert = _timed(timings, "evader certificate", report, lambda: angular_certificate(game, evader))
         note = ""
         if cert is None:
-            cert, note = grid_certificate(game, evader, h=h)
+            cert, note = _timed(timings, "grid certificate", report, lambda: grid_certificate(game, evader, h=h))
         if cert is None:
-            cert, note = dynamic_grid_certificate(game, limits, evader)
+            cert, note = _timed(timings, "dynamic grid certificate", report,
+                                lambda: dynamic_grid_certificate(game, limits, evader))
         if cert is not None:
-            return Solution(game, "evader", method, None, cert, None, cert.reason, limits=limits)
+            return Solution(game, "evader", method, None, cert, None, cert.reason, timings, limits=limits)
         return Solution(game, "undecided", method, None, None, None,
                         "capture radius 0: a pursuer that has to brake cannot reach the apex of a lane's region "
                         "in time, so no close-in can be certified; give capture_radius > 0"
-                        + (f"; {note}" if note else ""), limits=limits)
+                        + (f"; {note}" if note else ""), timings, limits=limits)
     first = None
     for fraction in ladder:
         cruise = game.with_speed(game.pursuer_speed * fraction)
-        sol = _solve_at(cruise, limits, method, tol, max_rounds, evader if fraction == 1.0 else "none", h)
+        sol = _solve_at(cruise, limits, method, tol, max_rounds, evader if fraction == 1.0 else "none", h, report)
+        _rung_timings(timings, fraction, sol)
         first = first or sol
         if sol.outcome == "evader" or (sol.outcome == "pursuers" and fraction == 1.0):
-            return replace(sol, game=game, stats={**sol.stats, "cruise speed": cruise.pursuer_speed})
+            return replace(sol, game=game, stats={**sol.stats, "cruise speed": cruise.pursuer_speed},
+                           timings=timings)
         if sol.outcome == "pursuers":
             note = f"; the pursuers cruise at {cruise.pursuer_speed:.6g} (checked in that game)"
             return replace(sol, game=game, message=sol.message + note,
-                           stats={**sol.stats, "cruise speed": cruise.pursuer_speed})
-    cert, note = dynamic_grid_certificate(game, limits, evader)
+                           stats={**sol.stats, "cruise speed": cruise.pursuer_speed}, timings=timings)
+    cert, note = _timed(timings, "dynamic grid certificate", report,
+                        lambda: dynamic_grid_certificate(game, limits, evader))
     if cert is not None:
-        return Solution(game, "evader", method, first.strategy, cert, first.check, cert.reason, first.timings,
+        return Solution(game, "evader", method, first.strategy, cert, first.check, cert.reason, timings,
                         first.stats, limits)
-    return replace(first, game=game, message=first.message + (f"; {note}" if note else ""))
+    return replace(first, game=game, message=first.message + (f"; {note}" if note else ""), timings=timings)
 
 
-def critical_speed(layout: Layout, pursuers: int, limits: Limits, **options) -> SpeedBracket:
+def _ladder(cruise_ladder) -> tuple[float, ...]:
+    try:
+        ladder = tuple(number("cruise_ladder", f) for f in cruise_ladder)
+    except (TypeError, InvalidInputError):
+        raise InvalidInputError(f"cruise_ladder must be a sequence of fractions in (0, 1], got {cruise_ladder!r}") \
+            from None
+    if not ladder or any(not 0 < f <= 1 for f in ladder):
+        raise InvalidInputError(f"cruise_ladder must hold fractions in (0, 1], got {cruise_ladder!r}")
+    return ladder
+
+
+def critical_speed(layout: Layout, pursuers: int, limits: Limits, *, tol: float = 1e-3, evader_speed: float = 1.0,
+                   capture_radius: float = 0.0, method: str = "general", k_max: float = 2.0, scan: int = 4,
+                   progress=None, evader: str = "auto", h: float | None = None, max_rounds: int = 16,
+                   cruise_ladder=CRUISE_LADDER, known_low=None) -> SpeedBracket:
     """Bracket the critical speed ratio with pursuers bounded by `limits`.
 
     Options as `kpdyn.kinematic.critical_speed` (`tol`, `capture_radius`, `method`, `progress`,
@@ -116,12 +164,11 @@ def critical_speed(layout: Layout, pursuers: int, limits: Limits, **options) -> 
     ratio with a checked position-velocity safe set, bisected to `max(tol, 0.01)` up to `k_max`.
     """
     limits = _limits(limits)
-
-    ladder = options.pop("cruise_ladder", CRUISE_LADDER)
-    evader, h = options.get("evader", "auto"), options.get("h")
-    capture_radius, evader_speed = options.get("capture_radius", 0.0), options.get("evader_speed", 1.0)
-    tol, k_max = options.get("tol", 1e-3), options.get("k_max", 2.0)
-    known = options.pop("known_low", None)
+    ladder = _ladder(cruise_ladder)
+    options = dict(tol=tol, evader_speed=evader_speed, capture_radius=capture_radius, method=method, k_max=k_max,
+                   scan=scan, progress=progress, evader=evader, h=h, max_rounds=max_rounds)
+    tol, k_max = _check_bracket_options(layout, pursuers, options)
+    known = known_low
     if known is None:
         low, cert, _, _ = evader_low(layout, pursuers, evader=evader, h=h, tol=tol, k_max=k_max,
                                      evader_speed=evader_speed, capture_radius=capture_radius)

@@ -6,11 +6,13 @@ import math
 import time
 from dataclasses import dataclass, field
 
+from ..errors import InvalidInputError
 from ..game import Game
 from ..layout import Layout
-from ..validation import count, fraction
+from ..progress import StderrProgress, reporter
+from ..validation import count, fraction, positive, pursuer_count, searchable
 from .evader_verdict import check_evader_method, evader_low
-from .solve import Solution, solve
+from .solve import METHODS, Solution, solve
 
 __all__ = ["SpeedBracket", "critical_speed"]
 
@@ -36,6 +38,32 @@ class SpeedBracket:
     def width(self) -> float:
         return self.high - self.low
 
+    def __repr__(self) -> str:
+        kind = getattr(self.low_certificate, "kind", None) or type(self.low_certificate).__name__
+        return (f"SpeedBracket(low={self.low:.6g}, high={self.high:.6g}, width={self.width:.3g}, "
+                f"probes={len(self.probes)}, low_certificate={kind!r})")
+
+    def __str__(self) -> str:
+        return f"critical speed ratio k* in [{self.low:.6f}, {self.high:.6f}]\n{self.message}"
+
+
+def check_bracket_options(layout, pursuers, options) -> tuple[float, float]:
+    """Validate the options of a `critical_speed` before any work; `(tol, k_max)` as floats."""
+    tol, k_max = fraction("tol", options["tol"]), positive("k_max", options["k_max"])
+    count("scan", options["scan"], 0)
+    count("max_rounds", options.get("max_rounds", 16), 1)
+    if options["method"] not in METHODS:
+        raise InvalidInputError(f"method must be one of {METHODS}, got {options['method']!r}")
+    check_evader_method(options["evader"])
+    if options.get("h") is not None:
+        positive("h", options["h"])
+    reporter(options.get("progress"))
+    game = Game(layout, pursuers, 1.0 * positive("evader_speed", options["evader_speed"]), options["evader_speed"],
+                options["capture_radius"])
+    pursuer_count(layout.n, game.pursuers)
+    searchable(layout.n, game.pursuers)  # every bracket probes the pursuer side
+    return tol, k_max
+
 
 def critical_speed(layout: Layout, pursuers: int, *, tol: float = 1e-3, evader_speed: float = 1.0,
                    capture_radius: float = 0.0, method: str = "general", k_max: float = 2.0,
@@ -48,7 +76,9 @@ def critical_speed(layout: Layout, pursuers: int, *, tol: float = 1e-3, evader_s
     bisecting down to within `tol` of the last uncertified probe. The synthesis is not monotone
     in k (a probe may fail where a lower one wins), so `scan` evenly spaced probes between `low`
     and that last failure follow; the lowest that wins is bisected down the same way.
-    `progress(k, solution)` is called after each probe.
+    `progress`: None, True (a line per probe and per phase of each probe on stderr once the run
+    has taken a few seconds, see `kpdyn.progress`), or a callable `progress(k, solution)` called
+    after each probe. Limits on `pursuers` and the layout's size as for `solve`, checked up front.
     `solver(game, method=..., evader="none", **solve_options)` (default the kinematic `solve`)
     decides each pursuer probe.
 
@@ -59,8 +89,13 @@ def critical_speed(layout: Layout, pursuers: int, *, tol: float = 1e-3, evader_s
     certificate found earlier for the same layout, pursuers and capture radius (it holds for every
     motion model no stronger than the kinematic pursuers) instead of searching again.
     """
-    tol, scan = fraction("tol", tol), count("scan", scan, 0)
-    check_evader_method(evader)
+    tol, k_max = check_bracket_options(layout, pursuers, dict(
+        tol=tol, k_max=k_max, scan=scan, method=method, evader=evader, h=h, progress=progress,
+        evader_speed=evader_speed, capture_radius=capture_radius, **solve_options))
+    scan = int(scan)
+    report = reporter(progress)
+    if isinstance(report, StderrProgress):  # the default reporter also shows each probe's phases
+        solve_options = {**solve_options, "progress": report}
     start = time.perf_counter()
     base = Game(layout, pursuers, 1.0 * evader_speed, evader_speed, capture_radius)
     probes = []
@@ -77,8 +112,8 @@ def critical_speed(layout: Layout, pursuers: int, *, tol: float = 1e-3, evader_s
         t = time.perf_counter()
         sol = (solver or solve)(base.with_speed(k * evader_speed), method=method, evader="none", **solve_options)
         probes.append((k, sol.outcome, time.perf_counter() - t))
-        if progress is not None:
-            progress(k, sol)
+        if report is not None:
+            report(k, sol)
         return sol
 
     # failing probes are the expensive ones: try just above `low` (often tight), then jump far

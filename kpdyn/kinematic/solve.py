@@ -9,7 +9,9 @@ import numpy as np
 
 from ..errors import InvalidInputError
 from ..game import Game
-from ..validation import count, fraction
+from ..outcome import Outcome
+from ..progress import reporter
+from ..validation import count, fraction, pursuer_count, searchable
 from .catalog import centre, formation_catalog
 from .checker import CheckReport, check_strategy
 from .evader import EvaderCertificate
@@ -22,7 +24,7 @@ from .transitions import bottleneck_kernel, distance_matrix, greedy_bottleneck
 
 __all__ = ["Solution", "solve", "solve_with", "OUTCOMES", "METHODS"]
 
-OUTCOMES = ("pursuers", "evader", "undecided")
+OUTCOMES = tuple(Outcome)  # members compare equal to "pursuers", "evader", "undecided"
 METHODS = ("general", "paper")
 
 
@@ -30,8 +32,9 @@ METHODS = ("general", "paper")
 class Solution:
     """The verdict for one game, with its certificate.
 
-    `outcome` is `"pursuers"` (a checked strategy with a hub: they win from every start),
-    `"evader"` (an evader certificate) or `"undecided"`. An undecided solution may still carry a
+    `outcome` is an `Outcome` (a `str` enum): `PURSUERS == "pursuers"` (a checked strategy with a
+    hub: they win from every start), `EVADER == "evader"` (an evader certificate) or
+    `UNDECIDED == "undecided"`. An undecided solution may still carry a
     checked `strategy` without hub: it wins from its own nodes (`wins_from`).
     """
 
@@ -45,6 +48,20 @@ class Solution:
     timings: dict = field(default_factory=dict)
     stats: dict = field(default_factory=dict)
     limits: object = None  # kpdyn.dynamic.Limits for a dynamic verdict, None for the kinematic game
+
+    def __post_init__(self):
+        try:
+            object.__setattr__(self, "outcome", Outcome(self.outcome))
+        except ValueError:
+            raise InvalidInputError(f"outcome must be one of {[o.value for o in Outcome]}, "
+                                    f"got {self.outcome!r}") from None
+
+    def __repr__(self) -> str:
+        g = self.game
+        return (f"Solution(outcome={self.outcome.value!r}, k={g.speed_ratio:.6g}, m={g.pursuers}, "
+                f"layout={g.layout.name or '(points)'!r}, method={self.method!r}"
+                + (f", max_acceleration={self.limits.max_acceleration:g}" if self.limits is not None else "")
+                + ")")
 
     @property
     def success(self) -> bool:
@@ -84,45 +101,66 @@ def _greedy_assignment(starts, targets):
 
 
 def _hub_roots(syn, hub_index):
+    """Per anchor, the first node whose configuration is the hub's up to pursuer labels, and the
+    labels: `labels[r]` is the pursuer of that node standing at hub row `r` (the lowest unused
+    one of the equal rows). Rows are matched by their exact coordinates through a dict, so this
+    is linear in `m` per node tried."""
     hub = syn.targets[hub_index]
+    hub_rows = [tuple(row) for row in hub.tolist()]
+    first_node = {}
+    for i, node in enumerate(syn.nodes):
+        first_node.setdefault(node.anchor, []).append(i)
     roots = []
     for s in range(len(syn.reached)):
-        for i, node in enumerate(syn.nodes):
-            if node.anchor != s:
-                continue
+        for i in first_node.get(s, ()):
+            where = {}
+            for j, row in enumerate(syn.nodes[i].positions.tolist()):
+                where.setdefault(tuple(row), []).append(j)
+            taken = {key: 0 for key in where}
             labels = []
-            for row in hub:
-                hits = [j for j in range(len(hub)) if j not in labels and np.array_equal(node.positions[j], row)]
-                if not hits:
+            for row in hub_rows:
+                free = where.get(row)
+                if free is None or taken[row] == len(free):
                     break
-                labels.append(hits[0])
-            if len(labels) == len(hub):
+                labels.append(free[taken[row]])
+                taken[row] += 1
+            if len(labels) == len(hub_rows):
                 roots.append((i, labels))
                 break
     return hub, roots
 
 
 def solve(game: Game, *, method: str = "general", tol: float = 1e-9, max_rounds: int = 16,
-          evader: str = "auto", h: float | None = None) -> Solution:
+          evader: str = "auto", h: float | None = None, progress=None) -> Solution:
     """Decide `game`: evader certificate first, else synthesise and check a pursuer strategy.
 
     `method="general"` grows the strategy from every single-anchor, cut and leaving-set formation
     with exact bottleneck transitions; `method="paper"` uses only the paper's chain of formations
-    and its greedy assignment. `tol` (relative to the layout diameter) is the least blocking
-    margin; `max_rounds` bounds the rank of the strategy.
+    and its greedy assignment. `tol` (relative to the layout diameter, in (0, 1)) is the least
+    blocking margin; `max_rounds` (>= 1) bounds the rank of the strategy.
 
     `evader` picks the evader certificates (`kinematic.evader_verdict`): `"auto"` tries the
     angular one first and, when no pursuer win is certified and `m = 1`, the grid safe set with
     cell side `h` (distance units; default `default_grid_h`); `"grid"` (the grid alone, `m <= 2`),
     `"angular"` or `"none"`.
+
+    `progress`: None, True (a line per phase on stderr once the run has taken a few seconds, see
+    `kpdyn.progress`) or a callable `progress(phase, seconds)` called as each phase ends. Every
+    phase is timed in `solution.timings` (seconds).
+
+    Limits, refused up front with the reason (`InvalidInputError`): at most `n(n-1)` pursuers for
+    `n` anchors (a formation uses at most one pursuer per lane; with `m >= n - 1` the pursuers win
+    for every `k > 0`, the paper's theorem 2); and, when no angular evader certificate settles the
+    game, a pursuer-strategy search only for `n <= 64` anchors (`n <= 31` with `m >= 2`: the
+    partition search's margin arrays outgrow 2 GiB), see `kpdyn.validation.searchable`.
     """
     if not isinstance(game, Game):
         raise InvalidInputError(f"game must be a kpdyn.Game, got {type(game).__name__}")
-    return solve_with(game, method=method, tol=tol, max_rounds=max_rounds, evader=evader, h=h)
+    return solve_with(game, method=method, tol=tol, max_rounds=max_rounds, evader=evader, h=h, progress=progress)
 
 
 def solve_with(game: Game, *, method: str, tol: float, max_rounds: int, lanes=None, model=None,
-               checker=check_strategy, limits=None, evader: str = "auto", h=None) -> Solution:
+               checker=check_strategy, limits=None, evader: str = "auto", h=None, progress=None) -> Solution:
     """The pipeline of `solve` with another motion model (the dynamic layer uses it).
 
     `lanes`: the convex regions formations are built in (default the game's); `model`: the
@@ -134,66 +172,103 @@ def solve_with(game: Game, *, method: str, tol: float, max_rounds: int, lanes=No
         raise InvalidInputError(f"method must be one of {METHODS}, got {method!r}")
     tol, max_rounds = fraction("tol", tol), count("max_rounds", max_rounds, 1)
     check_evader_method(evader)
-    timings = {}
-    t0 = time.perf_counter()
-    cert = angular_certificate(game, evader)
-    timings["evader certificate"] = time.perf_counter() - t0
+    pursuer_count(game.layout.n, game.pursuers)
+    report = reporter(progress)
+    timings = _Timings(report)
+    with timings("evader certificate"):
+        cert = angular_certificate(game, evader)
     if cert is not None:
-        return Solution(game, "evader", method, None, cert, None, cert.reason, timings, limits=limits)
+        return Solution(game, "evader", method, None, cert, None, cert.reason, dict(timings), limits=limits)
+    searchable(game.layout.n, game.pursuers)
     sol = _pursuer_side(game, method, tol, max_rounds, lanes, model, checker, limits, timings)
     if sol.outcome == "pursuers":
         return sol
-    t0 = time.perf_counter()
-    cert, note = grid_certificate(game, evader, h=h)
-    timings["grid certificate"] = time.perf_counter() - t0
+    with timings("grid certificate"):
+        cert, note = grid_certificate(game, evader, h=h)
     if cert is None:
         message = sol.message + (f"; {note}" if note else "")
-        return Solution(game, sol.outcome, method, sol.strategy, None, sol.check, message, timings, sol.stats,
+        return Solution(game, sol.outcome, method, sol.strategy, None, sol.check, message, dict(timings), sol.stats,
                         limits)
     message = cert.reason
     if sol.strategy is not None and sol.check is not None and sol.check.ok:
         message += f"; a checked pursuer strategy without hub still wins from its own {len(sol.strategy.nodes)} nodes"
-    return Solution(game, "evader", method, sol.strategy, cert, sol.check, message, timings, sol.stats, limits)
+    return Solution(game, "evader", method, sol.strategy, cert, sol.check, message, dict(timings), sol.stats,
+                    limits)
+
+
+class _Timings(dict):
+    """Seconds per phase; `with timings(phase):` times one and reports it to `progress`."""
+
+    def __init__(self, progress=None):
+        super().__init__()
+        self.progress = progress
+
+    def __call__(self, phase: str):
+        return _Phase(self, phase)
+
+    def note(self, phase: str, seconds: float) -> None:
+        if self.progress is not None:
+            self.progress(phase, seconds)
+
+
+class _Phase:
+    def __init__(self, timings, phase):
+        self.timings, self.phase = timings, phase
+
+    def __enter__(self):
+        self.start = time.perf_counter()
+        return self
+
+    def __exit__(self, *exc):
+        seconds = time.perf_counter() - self.start
+        self.timings[self.phase] = self.timings.get(self.phase, 0.0) + seconds
+        if exc[0] is None:
+            self.timings.note(self.phase, seconds)
+        return False
 
 
 def _pursuer_side(game, method, tol, max_rounds, lanes, model, checker, limits, timings) -> Solution:
     """Synthesise and check a pursuer strategy (no evader certificate)."""
-    t0 = time.perf_counter()
-    cache = GroupCache(game, tol=tol, lanes=lanes)
-    if method == "general":
-        catalog = formation_catalog(game, cache=cache)
-        targets = [f.positions for f in catalog] + [centre(game)]
-        labels = [f.label for f in catalog] + ["centre"]
-        assignment = bottleneck_kernel
-    else:
-        catalog = paper_catalog(game, cache=cache)
-        targets = [f.positions for f in catalog]
-        labels = [f.label for f in catalog]
-        assignment = _greedy_assignment
-    timings["formations"] = time.perf_counter() - t0
-    t0 = time.perf_counter()
-    syn = synthesise(game, targets, labels, tol=tol, max_rounds=max_rounds, assignment=assignment, model=model)
-    timings["synthesis"] = time.perf_counter() - t0
+    with timings("formations"):
+        cache = GroupCache(game, tol=tol, lanes=lanes)
+        if method == "general":
+            catalog = formation_catalog(game, cache=cache)
+            targets = [f.positions for f in catalog] + [centre(game)]
+            labels = [f.label for f in catalog] + ["centre"]
+            assignment = bottleneck_kernel
+        else:
+            catalog = paper_catalog(game, cache=cache)
+            targets = [f.positions for f in catalog]
+            labels = [f.label for f in catalog]
+            assignment = _greedy_assignment
+    start = time.perf_counter()
+
+    def round_done(rounds, nodes):
+        timings.note(f"synthesis round {rounds} ({nodes} nodes)", time.perf_counter() - start)
+
+    with timings("synthesis"):
+        syn = synthesise(game, targets, labels, tol=tol, max_rounds=max_rounds, assignment=assignment, model=model,
+                         progress=round_done if timings.progress is not None else None)
     stats = {"formations": len(catalog), "rounds": syn.rounds, "synthesis nodes": len(syn.nodes),
              "line searches": syn.line_searches, "group solves": cache.solves}
     if not syn.nodes:
         return Solution(game, "undecided", method, None, None, None,
-                        "no formation closes in at any anchor, and no evader certificate either", timings, stats,
-                        limits)
-    if syn.hub is not None:
-        hub, roots = _hub_roots(syn, syn.hub)
-        strategy = export_strategy(syn, roots, hub)
-        message = f"pursuers win from every start: hub '{labels[syn.hub]}' is a node at every anchor"
-    else:
-        strategy = export_strategy(syn, [(i, range(game.pursuers)) for i in range(len(syn.nodes))])
-        message = (f"no hub found in {syn.rounds} rounds; the strategy wins only from its own "
-                   f"{len(strategy.nodes)} nodes")
-    t0 = time.perf_counter()
-    report = checker(game, strategy)
-    timings["check"] = time.perf_counter() - t0
+                        "no formation closes in at any anchor, and no evader certificate either", dict(timings),
+                        stats, limits)
+    with timings("hub"):
+        if syn.hub is not None:
+            hub, roots = _hub_roots(syn, syn.hub)
+            strategy = export_strategy(syn, roots, hub)
+            message = f"pursuers win from every start: hub '{labels[syn.hub]}' is a node at every anchor"
+        else:
+            strategy = export_strategy(syn, [(i, range(game.pursuers)) for i in range(len(syn.nodes))])
+            message = (f"no hub found in {syn.rounds} rounds; the strategy wins only from its own "
+                       f"{len(strategy.nodes)} nodes")
+    with timings("check"):
+        report = checker(game, strategy)
     if not report.ok:
         return Solution(game, "undecided", method, strategy, None, report,
                         f"the synthesised strategy failed its check ({len(report.violations)} violations): "
-                        f"{report.violations[0]}", timings, stats, limits)
+                        f"{report.violations[0]}", dict(timings), stats, limits)
     outcome = "pursuers" if strategy.hub is not None else "undecided"
-    return Solution(game, outcome, method, strategy, None, report, message, timings, stats, limits)
+    return Solution(game, outcome, method, strategy, None, report, message, dict(timings), stats, limits)

@@ -102,6 +102,7 @@ class _Synthesiser:
     def __init__(self, game: Game, targets, *, tol: float, max_rounds: int, assignment, fan_out: int,
                  model=None):
         self.game, self.targets, self.max_rounds = game, targets, max_rounds
+        self.progress = None  # progress(rounds, nodes) after each round, set by synthesise
         self.model = model or KinematicModel(game)
         self.assignment = assignment
         layout = game.layout
@@ -333,6 +334,8 @@ class _Synthesiser:
                 if reached.all(axis=0).any():  # a hub: the rest of the round is not needed
                     break
             hub = self._hub(reached, priority)
+            if self.progress is not None:
+                self.progress(rounds, len(self.nodes))
             if not added:
                 break
         return Synthesis(self.nodes, self.targets, hub, rounds, self.searches, reached)
@@ -398,14 +401,16 @@ class _Synthesiser:
 
 
 def synthesise(game: Game, targets, labels=None, *, tol: float = 1e-9, max_rounds: int = 16,
-               assignment=bottleneck_kernel, fan_out: int = 3, model=None) -> Synthesis:
+               assignment=bottleneck_kernel, fan_out: int = 3, model=None, progress=None) -> Synthesis:
     """Grow ranked nodes from the close-in `targets` (list of `(m, 2)`) towards all of them.
 
     `tol` (relative to the layout diameter) is the least blocking margin and the reach slack;
     `assignment(starts, targets) -> (perm, cost)` pairs pursuers with target points; `fan_out`
     new nodes nearest to a target are tried as starting points towards it each round; `model`
-    (default `KinematicModel(game)`) gives the regions, reaches and close-in test.
+    (default `KinematicModel(game)`) gives the regions, reaches and close-in test;
+    `progress(rounds, nodes)` is called after each round.
     """
-    return _Synthesiser(game, [np.asarray(t, float) for t in targets], tol=tol, max_rounds=max_rounds,
-                        assignment=assignment, fan_out=fan_out,
-                        model=model).run(labels or [str(i) for i in range(len(targets))])
+    syn = _Synthesiser(game, [np.asarray(t, float) for t in targets], tol=tol, max_rounds=max_rounds,
+                       assignment=assignment, fan_out=fan_out, model=model)
+    syn.progress = progress
+    return syn.run(labels or [str(i) for i in range(len(targets))])
