@@ -10,7 +10,10 @@ import numpy as np
 from .errors import InvalidInputError, LayoutFileError
 from .validation import positive
 
-__all__ = ["Layout", "Lane", "regular_polygon", "read_layout", "parse_layout"]
+__all__ = ["Layout", "Lane", "regular_polygon", "read_layout", "parse_layout", "MAX_LAYOUT_ANCHORS"]
+
+# a layout stores its n(n-1) lanes as objects: 1000 anchors take about 5 s to build
+MAX_LAYOUT_ANCHORS = 1000
 
 
 @dataclass(frozen=True)
@@ -42,6 +45,9 @@ class Layout:
             raise InvalidInputError(f"anchors must be an (n, 2) array, got shape {a.shape}")
         if a.shape[0] < 2:
             raise InvalidInputError(f"anchors must hold at least 2 points, got {a.shape[0]}")
+        if a.shape[0] > MAX_LAYOUT_ANCHORS:
+            raise InvalidInputError(f"anchors must hold at most {MAX_LAYOUT_ANCHORS} points (a layout keeps its "
+                                    f"n(n-1) lanes), got {a.shape[0]}")
         if not np.all(np.isfinite(a)):
             bad = int(np.argwhere(~np.isfinite(a))[0][0])
             raise InvalidInputError(f"anchors[{bad}] is not finite: {a[bad].tolist()}")
@@ -50,6 +56,9 @@ class Layout:
         i, j = np.unravel_index(np.argmin(d), d.shape)
         if d[i, j] <= 1e-12 * max(1.0, float(np.abs(a).max())):
             raise InvalidInputError(f"anchors[{min(i, j)}] and anchors[{max(i, j)}] coincide: {a[i].tolist()}")
+        if not np.isfinite(np.hypot(*np.ptp(a, axis=0))):  # bounds every distance
+            raise InvalidInputError(f"anchors must be closer than the float range allows, got coordinates up to "
+                                    f"{float(np.abs(a).max()):g}")
         a.setflags(write=False)
         object.__setattr__(self, "anchors", a)
         n = a.shape[0]
@@ -87,8 +96,9 @@ class Layout:
 
 def regular_polygon(n: int, radius: float = 1.0) -> Layout:
     """Regular `n`-gon of circumradius `radius`: anchor 0 on the positive y axis, counter-clockwise."""
-    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 2:
-        raise InvalidInputError(f"n must be an integer >= 2, got {n!r}")
+    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or not 2 <= n <= MAX_LAYOUT_ANCHORS:
+        raise InvalidInputError(f"n must be an integer from 2 to {MAX_LAYOUT_ANCHORS} (a layout keeps its n(n-1) "
+                                f"lanes), got {n!r}")
     radius = positive("radius", radius)
     theta = np.pi / 2 + 2 * np.pi * np.arange(n) / n
     return Layout(radius * np.column_stack([np.cos(theta), np.sin(theta)]), name=f"regular:{n}")
@@ -101,6 +111,8 @@ def read_layout(path) -> Layout:
         text = path.read_text()
     except OSError as exc:
         raise LayoutFileError(f"cannot read layout file {str(path)!r}: {exc.strerror}") from None
+    except UnicodeDecodeError:
+        raise LayoutFileError(f"cannot read layout file {str(path)!r}: not a text file of 'x y' lines") from None
     points = []
     for number, line in enumerate(text.splitlines(), start=1):
         line = line.split("#", 1)[0].strip()

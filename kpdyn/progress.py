@@ -21,8 +21,9 @@ DELAY = 3.0  # seconds of silence before the default reporter starts writing
 class StderrProgress:
     """Lines `kpdyn: [12.3 s] synthesis round 2: 0.81 s` on stderr, after `delay` seconds."""
 
-    def __init__(self, delay: float = DELAY, stream=None):
-        self.delay, self.stream, self.start = delay, stream, time.perf_counter()
+    def __init__(self, delay: float | None = None, stream=None):
+        self.delay = DELAY if delay is None else delay
+        self.stream, self.start = stream, time.perf_counter()
 
     def __call__(self, what, value) -> None:
         elapsed = time.perf_counter() - self.start

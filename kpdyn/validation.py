@@ -19,7 +19,10 @@ def number(name: str, value) -> float:
         value = value[()]
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Real):
         raise InvalidInputError(f"{name} must be a number, got {value!r}")
-    return float(value)
+    try:
+        return float(value)
+    except OverflowError:  # an int beyond the float range
+        raise InvalidInputError(f"{name} must be a number within the float range, got {value!r}") from None
 
 
 def positive(name: str, value, *, allow_zero: bool = False) -> float:
@@ -63,7 +66,7 @@ def pursuer_points(name: str, value, m: int) -> np.ndarray:
 # formation puts at most one pursuer on each group of lanes, and spare pursuers only double one.
 # Its cost grows with the number of anchors n: the partition search of a formation against the
 # L = 2 floor(n/2) ceil(n/2) lanes of the widest cut holds an (L, L, n(n-1)) margin array (8 bytes
-# each, over 2 GiB from n = 32 when m >= 2), and the lane-pair tables hold (n(n-1))^2 entries
+# each, over 2 GiB from n = 33 when m >= 2), and the lane-pair tables hold (n(n-1))^2 entries
 # filled in Python (m = 1 took 15 s at n = 14 and 42 s at n = 20, growing about as n^3.3).
 MAX_ANCHORS = 64
 MAX_PARTITION_BYTES = 2 * 2**30
@@ -94,5 +97,5 @@ def searchable(n: int, m: int) -> None:
     if m >= 2 and partition_bytes(n) > MAX_PARTITION_BYTES:
         raise InvalidInputError(
             f"layout has {n} anchors; with {m} pursuers the formation search needs {partition_bytes(n) / 2**30:.1f} "
-            f"GiB for its widest cut (more than {MAX_PARTITION_BYTES / 2**30:.0f} GiB from n = 32): use n <= 31 "
+            f"GiB for its widest cut (more than {MAX_PARTITION_BYTES / 2**30:.0f} GiB from n = 33): use n <= 32 "
             f"or one pursuer")

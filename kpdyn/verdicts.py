@@ -28,7 +28,7 @@ def solve(game: Game, *, limits=None, method: str = "general", tol: float = 1e-9
     fractions of the pursuer speed to try when full speed is not certified.
 
     Refused up front (`InvalidInputError`): more than `n(n-1)` pursuers for `n` anchors, and a
-    pursuer-strategy search beyond `n = 64` anchors (`n = 31` with two or more pursuers).
+    pursuer-strategy search beyond `n = 64` anchors (`n = 32` with two or more pursuers).
     """
     ladder = _dynamic_only(limits, cruise_ladder)
     options = dict(method=method, tol=tol, max_rounds=max_rounds, evader=evader, h=h, progress=progress)

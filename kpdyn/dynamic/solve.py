@@ -19,10 +19,10 @@ from ..kinematic.critical import critical_speed as _kinematic_critical_speed
 from ..kinematic.evader_verdict import angular_certificate, check_evader_method, evader_low, grid_certificate
 from ..kinematic.evader_verdict import grid_speed_bound
 from .evader import dynamic_grid_certificate, uses_dynamic_grid
-from ..kinematic.solve import Solution, solve_with
+from ..kinematic.solve import Solution, check_options, solve_with
 from ..layout import Layout
 from ..progress import reporter
-from ..validation import number, pursuer_count
+from ..validation import number
 from .checker import check_strategy
 from .interception import inner_lanes
 from .limits import Limits
@@ -99,8 +99,7 @@ def solve(game: Game, limits: Limits, *, method: str = "general", tol: float = 1
         raise InvalidInputError(f"game must be a kpdyn.Game, got {type(game).__name__}")
     limits = _limits(limits)
     ladder = _ladder(cruise_ladder)
-    check_evader_method(evader)
-    pursuer_count(game.layout.n, game.pursuers)
+    check_options(game, method=method, tol=tol, max_rounds=max_rounds, evader=evader, h=h)
     report = reporter(progress)
     timings = {}
     if game.capture_radius <= 0:

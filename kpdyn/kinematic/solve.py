@@ -11,7 +11,7 @@ from ..errors import InvalidInputError
 from ..game import Game
 from ..outcome import Outcome
 from ..progress import reporter
-from ..validation import count, fraction, pursuer_count, searchable
+from ..validation import count, fraction, positive, pursuer_count, searchable
 from .catalog import centre, formation_catalog
 from .checker import CheckReport, check_strategy
 from .evader import EvaderCertificate
@@ -151,7 +151,7 @@ def solve(game: Game, *, method: str = "general", tol: float = 1e-9, max_rounds:
     Limits, refused up front with the reason (`InvalidInputError`): at most `n(n-1)` pursuers for
     `n` anchors (a formation uses at most one pursuer per lane; with `m >= n - 1` the pursuers win
     for every `k > 0`, the paper's theorem 2); and, when no angular evader certificate settles the
-    game, a pursuer-strategy search only for `n <= 64` anchors (`n <= 31` with `m >= 2`: the
+    game, a pursuer-strategy search only for `n <= 64` anchors (`n <= 32` with `m >= 2`: the
     partition search's margin arrays outgrow 2 GiB), see `kpdyn.validation.searchable`.
     """
     if not isinstance(game, Game):
@@ -168,11 +168,7 @@ def solve_with(game: Game, *, method: str, tol: float, max_rounds: int, lanes=No
     result; `limits` is recorded on the solution. The evader certificates are kinematic: they
     hold for every motion model that is no stronger than the kinematic pursuers.
     """
-    if method not in METHODS:
-        raise InvalidInputError(f"method must be one of {METHODS}, got {method!r}")
-    tol, max_rounds = fraction("tol", tol), count("max_rounds", max_rounds, 1)
-    check_evader_method(evader)
-    pursuer_count(game.layout.n, game.pursuers)
+    tol, max_rounds = check_options(game, method=method, tol=tol, max_rounds=max_rounds, evader=evader, h=h)
     report = reporter(progress)
     timings = _Timings(report)
     with timings("evader certificate"):
@@ -194,6 +190,18 @@ def solve_with(game: Game, *, method: str, tol: float, max_rounds: int, lanes=No
         message += f"; a checked pursuer strategy without hub still wins from its own {len(sol.strategy.nodes)} nodes"
     return Solution(game, "evader", method, sol.strategy, cert, sol.check, message, dict(timings), sol.stats,
                     limits)
+
+
+def check_options(game: Game, *, method, tol, max_rounds, evader, h) -> tuple[float, int]:
+    """Validate the options of a solve before any work; `(tol, max_rounds)` as plain numbers."""
+    if method not in METHODS:
+        raise InvalidInputError(f"method must be one of {METHODS}, got {method!r}")
+    tol, max_rounds = fraction("tol", tol), count("max_rounds", max_rounds, 1)
+    check_evader_method(evader)
+    if h is not None:
+        positive("h", h)
+    pursuer_count(game.layout.n, game.pursuers)
+    return tol, max_rounds
 
 
 class _Timings(dict):
