@@ -51,14 +51,14 @@ class Layout:
         if not np.all(np.isfinite(a)):
             bad = int(np.argwhere(~np.isfinite(a))[0][0])
             raise InvalidInputError(f"anchors[{bad}] is not finite: {a[bad].tolist()}")
+        if float(np.abs(a).max()) > 1e150:
+            raise InvalidInputError(f"anchors must have coordinates within +-1e150 (squared distances must stay "
+                                    f"finite), got {float(np.abs(a).max()):g}")
         d = np.linalg.norm(a[:, None, :] - a[None, :, :], axis=-1)
         np.fill_diagonal(d, np.inf)
         i, j = np.unravel_index(np.argmin(d), d.shape)
         if d[i, j] <= 1e-12 * max(1.0, float(np.abs(a).max())):
             raise InvalidInputError(f"anchors[{min(i, j)}] and anchors[{max(i, j)}] coincide: {a[i].tolist()}")
-        if not np.isfinite(np.hypot(*np.ptp(a, axis=0))):  # bounds every distance
-            raise InvalidInputError(f"anchors must be closer than the float range allows, got coordinates up to "
-                                    f"{float(np.abs(a).max()):g}")
         a.setflags(write=False)
         object.__setattr__(self, "anchors", a)
         n = a.shape[0]
