@@ -44,7 +44,7 @@ def solve(game: Game, *, limits=None, method: str = "general", tol: float = 1e-9
 def critical_speed(layout: Layout, pursuers: int, *, limits=None, tol: float = 1e-3, evader_speed: float = 1.0,
                    capture_radius: float = 0.0, method: str = "general", k_max: float = 2.0, scan: int = 4,
                    progress=None, evader: str = "auto", h: float | None = None, max_rounds: int = 16,
-                   cruise_ladder=None):
+                   cruise_ladder=None, solver=None):
     """Certified bracket `kpdyn.SpeedBracket` of the critical speed ratio k* of `layout` with
     `pursuers` pursuers; with `limits` for the dynamic game (`kpdyn.dynamic.critical_speed`), else
     the kinematic one (`kpdyn.kinematic.critical_speed`, which documents the search).
@@ -52,15 +52,22 @@ def critical_speed(layout: Layout, pursuers: int, *, limits=None, tol: float = 1
     `tol`: bracket resolution in (0, 1); `evader_speed`, `capture_radius`: as in `kpdyn.Game`;
     `method`, `evader`, `h`, `max_rounds`: as in `solve`; `k_max`: highest speed ratio probed;
     `scan`: probes below the bisected bracket; `progress`: None, True (lines on stderr for a long
-    run) or `progress(k, solution)` after each probe; `cruise_ladder`: dynamic game only.
+    run) or `progress(k, solution)` after each probe; `cruise_ladder`: dynamic game only;
+    `solver` (kinematic game only): another decider of each probe, `solver(game, method=...,
+    evader="none", max_rounds=...)` returning an object with an `outcome`.
     """
     ladder = _dynamic_only(limits, cruise_ladder)
+    if solver is not None:
+        if limits is not None:
+            raise InvalidInputError("solver applies to the kinematic game only (the dynamic one decides its probes "
+                                    "with its cruise ladder)")
+        ladder = {"solver": solver}
     options = dict(tol=tol, evader_speed=evader_speed, capture_radius=capture_radius, method=method, k_max=k_max,
                    scan=scan, progress=progress, evader=evader, h=h, max_rounds=max_rounds)
     if limits is None:
         from .kinematic.critical import critical_speed as kinematic
 
-        return kinematic(layout, pursuers, **options)
+        return kinematic(layout, pursuers, **options, **ladder)
     from .dynamic.solve import critical_speed as dynamic
 
     return dynamic(layout, pursuers, limits, **options, **ladder)
