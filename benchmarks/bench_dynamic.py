@@ -6,23 +6,14 @@
 """
 
 import argparse
-import statistics
-import time
 
 import numpy as np
 
 import kpdyn
+from _timing import timed
 from kpdyn.dynamic import Limits, critical_speed, plan_transition, rest_to_rest_time, transition_time, verify
 
 
-def timed(fn, repeat, inner=1):
-    times, out = [], None
-    for _ in range(repeat):
-        t = time.perf_counter()
-        for _ in range(inner):
-            out = fn()
-        times.append((time.perf_counter() - t) / inner)
-    return statistics.median(times), out
 
 
 def main():

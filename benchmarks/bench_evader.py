@@ -28,13 +28,12 @@ import json
 import math
 import os
 import resource
-import statistics
 import subprocess
 import sys
-import time
 import tracemalloc
 
 import kpdyn
+from _timing import timed
 from kpdyn.kinematic.grid import cell_grid
 from kpdyn.kinematic.safeset import estimate_bytes, safe_set
 from kpdyn.kinematic.safeset_check import check_safe_set
@@ -55,13 +54,6 @@ def game(shape, m, k):
     return kpdyn.Game(kpdyn.regular_polygon(SHAPES[shape]), m, k, 1.0, R)
 
 
-def timed(fn, repeat):
-    times, out = [], None
-    for _ in range(repeat):
-        t = time.perf_counter()
-        out = fn()
-        times.append(time.perf_counter() - t)
-    return statistics.median(times), out
 
 
 def maxrss_mib():

@@ -7,20 +7,12 @@ n = 5..9 anchors and m = 1..3 pursuers, to show how the cost grows.
 """
 
 import argparse
-import statistics
-import time
 
 import kpdyn
+from _timing import timed
 from kpdyn.kinematic.bounds import corollary_evader_bound
 
 
-def timed(fn, repeat):
-    times, out = [], None
-    for _ in range(repeat):
-        t = time.perf_counter()
-        out = fn()
-        times.append(time.perf_counter() - t)
-    return statistics.median(times), out
 
 
 def solve_row(n, m, k, repeat):

@@ -31,7 +31,7 @@ from ..errors import InvalidInputError
 from ..game import Game
 from ..kinematic.grid import CellGrid
 from ..kinematic.regions import lane_set, paired_margins
-from ..kinematic.safeset import SafeSetResult
+from ..kinematic.safeset import SafeSetResult, no_fixed_point, sweep_to_fixed_point
 from ..validation import count, positive
 from .limits import Limits
 
@@ -230,52 +230,48 @@ def dynamic_safe_set(game: Game, limits: Limits, *, hx: float = 0.05, hv: float 
             reach_cache[key] = (grid_ok, far_ok)
         return reach_cache[key]
 
-    for sweep in range(1, max_iterations + 1):
-        changed = 0
-        for s in range(n):
-            t0 = time.perf_counter()
-            good = np.zeros(shape, bool)
-            act = np.full(shape, -1, np.int8)
-            far_good, far_act = False, -1
-            for l in np.flatnonzero(lanes.sources == s):
-                grid_ok, far_ok = arrival(l)
-                ok = free[l] & grid_ok & ~good
-                act[ok] = lanes.targets[l]
-                good |= ok
-                if far_ok and not far_good:
-                    far_good, far_act = True, int(lanes.targets[l])
-            good &= ~capture[s]
-            t1 = time.perf_counter()
-            bad = ~good & valid4
-            padded = np.zeros((shape[0] + 2, shape[1] + 2) + velocities.shape, bool)
-            padded[1:-1, 1:-1] = bad
-            if not far_good:  # the far state, next to every border cell
-                padded[border] = valid
-            if not game.evader_waits:  # the evader never waits: only good states are safe
-                padded[:] = True
-            labels, _ = ndimage.label(padded, structure=structure)
-            caught = np.unique(labels[1:-1, 1:-1][capture[s] & bad])
-            caught = caught[caught > 0]
-            lost_grid = np.isin(labels[1:-1, 1:-1], caught) & bad
-            new = valid4 & ~lost_grid
-            new_far = far_good or not np.isin(labels[border], caught).any()
-            timings["reach"] += t1 - t0
-            timings["closure"] += time.perf_counter() - t1
-            lost = int(np.count_nonzero(safe[s] & ~new)) + int(far_safe[s] and not new_far)
-            if lost:
-                changed += lost
-                safe[s] &= new
-                far_safe[s] = far_safe[s] and new_far
-                reach_cache = {key: value for key, value in reach_cache.items() if key[0] != s}
-            action[s] = np.where(safe[s], act, -1)
-            far_action[s] = far_act if far_safe[s] else -1
-        if progress is not None:
-            progress(sweep, changed)
-        if changed == 0:
-            break
-    else:
-        return SafeSetResult(False, f"no fixed point within max_iterations = {max_iterations} sweeps; no "
-                                    "certificate", None, max_iterations, timings)
+    def update(s: int) -> int:
+        t0 = time.perf_counter()
+        good = np.zeros(shape, bool)
+        act = np.full(shape, -1, np.int8)
+        far_good, far_act = False, -1
+        for l in np.flatnonzero(lanes.sources == s):
+            grid_ok, far_ok = arrival(l)
+            ok = free[l] & grid_ok & ~good
+            act[ok] = lanes.targets[l]
+            good |= ok
+            if far_ok and not far_good:
+                far_good, far_act = True, int(lanes.targets[l])
+        good &= ~capture[s]
+        t1 = time.perf_counter()
+        bad = ~good & valid4
+        padded = np.zeros((shape[0] + 2, shape[1] + 2) + velocities.shape, bool)
+        padded[1:-1, 1:-1] = bad
+        if not far_good:  # the far state, next to every border cell
+            padded[border] = valid
+        if not game.evader_waits:  # the evader never waits: only good states are safe
+            padded[:] = True
+        labels, _ = ndimage.label(padded, structure=structure)
+        caught = np.unique(labels[1:-1, 1:-1][capture[s] & bad])
+        caught = caught[caught > 0]
+        lost_grid = np.isin(labels[1:-1, 1:-1], caught) & bad
+        new = valid4 & ~lost_grid
+        new_far = far_good or not np.isin(labels[border], caught).any()
+        timings["reach"] += t1 - t0
+        timings["closure"] += time.perf_counter() - t1
+        lost = int(np.count_nonzero(safe[s] & ~new)) + int(far_safe[s] and not new_far)
+        if lost:
+            safe[s] &= new
+            far_safe[s] = far_safe[s] and new_far
+            for key in [key for key in reach_cache if key[0] == s]:
+                del reach_cache[key]
+        action[s] = np.where(safe[s], act, -1)
+        far_action[s] = far_act if far_safe[s] else -1
+        return lost
+
+    sweep = sweep_to_fixed_point(n, update, max_iterations, progress)
+    if sweep is None:
+        return no_fixed_point(max_iterations, timings)
     timings["total"] = time.perf_counter() - start
     if not safe.any() and not far_safe.any():
         return SafeSetResult(False, f"the safe set is empty on this grid ({sweep} sweeps)", None, sweep, timings)

@@ -33,7 +33,8 @@ from ..validation import count
 from .grid import CellGrid, cell_grid
 from .regions import lane_set, paired_margins
 
-__all__ = ["SafeSetCertificate", "SafeSetResult", "safe_set", "estimate_bytes", "MAX_GRID_PURSUERS"]
+__all__ = ["SafeSetCertificate", "SafeSetResult", "safe_set", "estimate_bytes", "MAX_GRID_PURSUERS",
+           "sweep_to_fixed_point", "no_fixed_point"]
 
 MAX_GRID_PURSUERS = 2
 
@@ -192,6 +193,24 @@ def _reach_safe(unsafe: np.ndarray, radii, m: int) -> dict:
     return out
 
 
+def sweep_to_fixed_point(n: int, update, max_iterations: int, progress=None) -> int | None:
+    """Call `update(s)` (the states it found unsafe at anchor `s`) for every anchor, sweep after
+    sweep, until a sweep finds none: the number of sweeps, or None after `max_iterations`."""
+    for sweep in range(1, max_iterations + 1):
+        changed = sum(update(s) for s in range(n))
+        if progress is not None:
+            progress(sweep, changed)
+        if changed == 0:
+            return sweep
+    return None
+
+
+def no_fixed_point(max_iterations: int, timings: dict) -> SafeSetResult:
+    """The result of an iteration stopped at its cap: never a partial certificate."""
+    return SafeSetResult(False, f"no fixed point within max_iterations = {max_iterations} sweeps; no certificate",
+                         None, max_iterations, timings)
+
+
 def safe_set(game: Game, *, h: float = 0.01, evader_waits: bool = True, tol: float = 1e-9,
              max_iterations: int = 1000, memory_limit: float = 4 * 2**30, progress=None) -> SafeSetResult:
     """The greatest pursuer-favourable safe set of `game` on a grid of cell side `h` (distance units).
@@ -214,42 +233,37 @@ def safe_set(game: Game, *, h: float = 0.01, evader_waits: bool = True, tol: flo
     radii_into = [sorted({float(geo.reach[l]) for l in np.flatnonzero(geo.targets == t)}) for t in range(n)]
     reach_cache: dict[int, dict] = {}
     timings = {"geometry": time.perf_counter() - start, "reach": 0.0, "closure": 0.0}
-    for sweep in range(1, max_iterations + 1):
-        changed = 0
-        for s in range(n):
-            t0 = time.perf_counter()
-            good = np.zeros(shape, bool)
-            act = np.full(shape, -1, np.int8)
-            for l in lanes_from[s]:
-                t = int(geo.targets[l])
-                if t not in reach_cache:
-                    reach_cache[t] = _reach_safe(~safe[t], radii_into[t], m)
-                ok = geo.lift(geo.free[l], np.logical_and) & reach_cache[t][float(geo.reach[l])] & ~good
-                act[ok] = t
-                good |= ok
-            good &= ~capture[s]
-            t1 = time.perf_counter()
-            if evader_waits:
-                labels, _ = ndimage.label(~good, structure=structure)
-                caught = np.unique(labels[capture[s]])
-                new = ~np.isin(labels, caught[caught > 0]) | good
-            else:
-                new = good
-            timings["reach"] += t1 - t0
-            timings["closure"] += time.perf_counter() - t1
-            lost = int(np.count_nonzero(safe[s] & ~new))
-            if lost:
-                changed += lost
-                safe[s] &= new
-                reach_cache.pop(s, None)
-            action[s] = np.where(safe[s], act, -1)
-        if progress is not None:
-            progress(sweep, changed)
-        if changed == 0:
-            break
-    else:
-        return SafeSetResult(False, f"no fixed point within max_iterations = {max_iterations} sweeps; no "
-                             "certificate", None, max_iterations, timings)
+    def update(s: int) -> int:
+        t0 = time.perf_counter()
+        good = np.zeros(shape, bool)
+        act = np.full(shape, -1, np.int8)
+        for l in lanes_from[s]:
+            t = int(geo.targets[l])
+            if t not in reach_cache:
+                reach_cache[t] = _reach_safe(~safe[t], radii_into[t], m)
+            ok = geo.lift(geo.free[l], np.logical_and) & reach_cache[t][float(geo.reach[l])] & ~good
+            act[ok] = t
+            good |= ok
+        good &= ~capture[s]
+        t1 = time.perf_counter()
+        if evader_waits:
+            labels, _ = ndimage.label(~good, structure=structure)
+            caught = np.unique(labels[capture[s]])
+            new = ~np.isin(labels, caught[caught > 0]) | good
+        else:
+            new = good
+        timings["reach"] += t1 - t0
+        timings["closure"] += time.perf_counter() - t1
+        lost = int(np.count_nonzero(safe[s] & ~new))
+        if lost:
+            safe[s] &= new
+            reach_cache.pop(s, None)
+        action[s] = np.where(safe[s], act, -1)
+        return lost
+
+    sweep = sweep_to_fixed_point(n, update, max_iterations, progress)
+    if sweep is None:
+        return no_fixed_point(max_iterations, timings)
     timings["total"] = time.perf_counter() - start
     if not safe.any():
         return SafeSetResult(False, f"the safe set is empty on this grid (h = {grid.h:g}, {sweep} sweeps)", None,
