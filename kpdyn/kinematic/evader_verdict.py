@@ -15,7 +15,8 @@ from .evader import evader_certificate
 from .safeset import estimate_bytes, safe_set
 from .safeset_check import check_safe_set
 
-__all__ = ["EVADER_METHODS", "SPEED_CEILING", "check_evader_method", "uses_grid", "evader_low", "default_grid_h", "angular_certificate", "grid_certificate", "grid_speed_bound"]
+__all__ = ["EVADER_METHODS", "SPEED_CEILING", "check_evader_method", "uses_grid", "evader_low", "default_grid_h",
+           "angular_certificate", "grid_certificate", "grid_speed_bound"]
 
 EVADER_METHODS = ("auto", "angular", "grid", "none")
 _RELATIVE_H = {1: 0.0025, 2: 0.018}  # cell side / layout diameter: ~1 s (m = 1), ~10-60 s (m = 2)
