@@ -13,7 +13,7 @@ import time
 
 from .errors import InvalidInputError
 
-__all__ = ["StderrProgress", "reporter"]
+__all__ = ["StderrProgress", "reporter", "sweeps"]
 
 DELAY = 3.0  # seconds of silence before the default reporter starts writing
 
@@ -34,6 +34,19 @@ class StderrProgress:
         else:  # a probe of critical_speed, and its solution
             text = f"probe k = {what:.6f}: {getattr(value, 'outcome', value)}"
         print(f"kpdyn: [{elapsed:.1f} s] {text}", file=self.stream or sys.stderr, flush=True)
+
+
+def sweeps(report, name: str):
+    """A `progress(sweep, changed)` for a grid safe set that reports each sweep to `report` as
+    the phase `"<name> sweep i (n states unsafe)"` with the seconds since the grid started."""
+    if report is None:
+        return None
+    start = time.perf_counter()
+
+    def progress(sweep, changed):
+        report(f"{name} sweep {sweep} ({changed:,} states found unsafe)", time.perf_counter() - start)
+
+    return progress
 
 
 def reporter(progress):

@@ -34,9 +34,10 @@ def uses_dynamic_grid(evader: str, game: Game, limits: Limits) -> bool:
 
 
 def dynamic_grid_certificate(game: Game, limits: Limits, evader: str, *, hx=None, hv=None,
-                             memory_limit: float = MEMORY_LIMIT):
+                             memory_limit: float = MEMORY_LIMIT, progress=None):
     """`(certificate or None, message)`: the dynamic grid safe set, re-checked by
-    `check_dynamic_safe_set`. With `evader="auto"` a grid over `memory_limit` gives None."""
+    `check_dynamic_safe_set`. With `evader="auto"` a grid over `memory_limit` gives None;
+    `progress(sweep, changed)` is called after each sweep."""
     if not uses_dynamic_grid(evader, game, limits):
         return None, ""
     dx, dv = default_cells(game)
@@ -44,7 +45,7 @@ def dynamic_grid_certificate(game: Game, limits: Limits, evader: str, *, hx=None
     if evader == "auto" and estimate_dynamic_bytes(game, hx, hv) > memory_limit:
         return None, "dynamic grid skipped: over the memory limit"
     try:
-        result = dynamic_safe_set(game, limits, hx=hx, hv=hv, memory_limit=memory_limit)
+        result = dynamic_safe_set(game, limits, hx=hx, hv=hv, memory_limit=memory_limit, progress=progress)
     except InvalidInputError:
         if evader == "grid":
             raise

@@ -21,7 +21,7 @@ from ..kinematic.evader_verdict import grid_speed_bound
 from .evader import dynamic_grid_certificate, uses_dynamic_grid
 from ..kinematic.solve import Solution, check_options, solve_with
 from ..layout import Layout
-from ..progress import reporter
+from ..progress import reporter, sweeps
 from ..validation import number
 from .checker import check_strategy
 from .interception import inner_lanes
@@ -106,10 +106,11 @@ def solve(game: Game, limits: Limits, *, method: str = "general", tol: float = 1
         cert = _timed(timings, "evader certificate", report, lambda: angular_certificate(game, evader))
         note = ""
         if cert is None:
-            cert, note = _timed(timings, "grid certificate", report, lambda: grid_certificate(game, evader, h=h))
+            cert, note = _timed(timings, "grid certificate", report, lambda: grid_certificate(
+                game, evader, h=h, progress=sweeps(report, "grid certificate")))
         if cert is None:
-            cert, note = _timed(timings, "dynamic grid certificate", report,
-                                lambda: dynamic_grid_certificate(game, limits, evader))
+            cert, note = _timed(timings, "dynamic grid certificate", report, lambda: dynamic_grid_certificate(
+                game, limits, evader, progress=sweeps(report, "dynamic grid certificate")))
         if cert is not None:
             return Solution(game, "evader", method, None, cert, None, cert.reason, timings, limits=limits)
         return Solution(game, "undecided", method, None, None, None,
@@ -129,8 +130,8 @@ def solve(game: Game, limits: Limits, *, method: str = "general", tol: float = 1
             note = f"; the pursuers cruise at {cruise.pursuer_speed:.6g} (checked in that game)"
             return replace(sol, game=game, message=sol.message + note,
                            stats={**sol.stats, "cruise speed": cruise.pursuer_speed}, timings=timings)
-    cert, note = _timed(timings, "dynamic grid certificate", report,
-                        lambda: dynamic_grid_certificate(game, limits, evader))
+    cert, note = _timed(timings, "dynamic grid certificate", report, lambda: dynamic_grid_certificate(
+        game, limits, evader, progress=sweeps(report, "dynamic grid certificate")))
     if cert is not None:
         return Solution(game, "evader", method, first.strategy, cert, first.check, cert.reason, timings,
                         first.stats, limits)

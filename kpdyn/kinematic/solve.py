@@ -9,7 +9,7 @@ from dataclasses import dataclass, field
 from ..errors import InvalidInputError
 from ..game import Game
 from ..outcome import Outcome
-from ..progress import reporter
+from ..progress import reporter, sweeps
 from ..validation import count, fraction, positive, pursuer_count, searchable
 from .catalog import centre, formation_catalog
 from .checker import CheckReport, check_strategy
@@ -179,7 +179,7 @@ def solve_with(game: Game, *, method: str, tol: float, max_rounds: int, lanes=No
     if sol.outcome == "pursuers":
         return sol
     with timings("grid certificate"):
-        cert, note = grid_certificate(game, evader, h=h)
+        cert, note = grid_certificate(game, evader, h=h, progress=sweeps(report, "grid certificate"))
     if cert is None:
         message = sol.message + (f"; {note}" if note else "")
         return Solution(game, sol.outcome, method, sol.strategy, None, sol.check, message, dict(timings), sol.stats,

@@ -126,3 +126,10 @@ def test_no_wait_round_trips_through_a_file(tmp_path):
     path = kpdyn.save(sol, tmp_path / "s.json")
     assert kpdyn.load(path).game.evader_waits is False
     assert main(["check", str(path)]) == 0
+
+
+def test_grid_sweeps_are_reported_as_progress():
+    seen = []
+    sol = kpdyn.solve(kpdyn.Game(SQUARE, 1, 0.55, capture_radius=0.05), progress=lambda what, s: seen.append(what))
+    assert sol.outcome == "evader"
+    assert any(str(what).startswith("grid certificate sweep 1 (") for what in seen)
