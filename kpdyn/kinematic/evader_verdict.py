@@ -8,10 +8,12 @@
 
 from __future__ import annotations
 
+import time
+
 from ..errors import InvalidInputError
 from ..game import Game
 from ..layout import Layout
-from .evader import evader_certificate
+from .evader import evader_certificate, evader_speed_bound
 from .safeset import estimate_bytes, safe_set
 from .safeset_check import check_safe_set
 
@@ -54,8 +56,9 @@ def angular_certificate(game: Game, evader: str):
 def grid_certificate(game: Game, evader: str, *, h=None, memory_limit: float = MEMORY_LIMIT, progress=None):
     """`(certificate or None, message)`: the grid safe set if `evader` allows it, re-checked.
 
-    With `evader="auto"` a game the grid cannot take (too many pursuers, over the memory limit)
-    gives None and says why; with `evader="grid"` it raises `InvalidInputError`.
+    With `evader="auto"` a grid over the memory limit gives None and says why (`uses_grid`
+    already leaves out games with more pursuers); with `evader="grid"` it raises
+    `InvalidInputError`.
     """
     if not uses_grid(evader, game.pursuers, game.capture_radius):
         return None, ""
@@ -110,10 +113,6 @@ def evader_low(layout: Layout, pursuers: int, *, evader: str, h, tol: float, k_m
     bisected between it and `min(k_max, SPEED_CEILING)`. `certificate` is the angular one when
     the grid adds nothing.
     """
-    import time
-
-    from .evader import evader_speed_bound
-
     start = time.perf_counter()
     cert = evader_speed_bound(layout, pursuers, capture_radius)
     low = cert.speed_bound if evader in ("auto", "angular") else 0.0
