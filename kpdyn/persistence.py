@@ -17,7 +17,7 @@ from __future__ import annotations
 import json
 import math
 import os
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Callable
 
@@ -29,7 +29,7 @@ from .errors import CertificateFileError, InvalidInputError
 from .game import Game
 from .kinematic.checker import CheckReport
 from .kinematic.solve import METHODS, OUTCOMES, Solution
-from .kinematic.strategy import Strategy, StrategyNode
+from .kinematic.strategy import Caps, Strategy, StrategyNode
 from .layout import Layout
 from .validation import positive, pursuer_points
 
@@ -45,7 +45,7 @@ KINDS = ("solution", "strategy", "evader-certificate")
 @dataclass(frozen=True, eq=False)
 class Document:
     """A read certificate file: `value` (a `Solution`, `Strategy` or evader certificate) and the
-    game it certifies. `cruise_speed` is the pursuer speed a dynamic strategy was checked at
+    game it certifies. `cruise_speed` is the speed cap of its strategy, if below the game's speed
     (None: the game's own speed); `source` names the file."""
 
     kind: str
@@ -97,7 +97,9 @@ def _strategy_dict(strategy: Strategy | None) -> dict | None:
     nodes = [{"anchor": int(nd.anchor), "positions": np.asarray(nd.positions, float).tolist(), "rank": int(nd.rank),
               "reposition": None if nd.reposition is None else int(nd.reposition),
               "responses": {str(t): int(z) for t, z in sorted(nd.responses.items())}} for nd in strategy.nodes]
-    return {"nodes": nodes, "hub": None if strategy.hub is None else np.asarray(strategy.hub, float).tolist()}
+    caps = strategy.caps
+    return {"nodes": nodes, "hub": None if strategy.hub is None else np.asarray(strategy.hub, float).tolist(),
+            "caps": {"speed": caps.speed, "acceleration": caps.acceleration, "creep": caps.creep}}
 
 
 def _certificate_dict(certificate) -> dict | None:
@@ -137,17 +139,29 @@ def dumps(obj, *, game: Game | None = None, limits=None, cruise_speed: float | N
             raise InvalidInputError(f"limits must be a kpdyn.dynamic.Limits or None, got {type(limits).__name__}")
     if cruise_speed is not None:
         cruise_speed = positive("cruise_speed", cruise_speed)
+    strategy = obj.strategy if kind == "solution" else obj if kind == "strategy" else None
+    if strategy is not None:  # the caps are the strategy's own record of the speed it plays at
+        strategy = _with_cruise(strategy, cruise_speed)
+        cruise_speed = strategy.caps.speed if strategy.caps.speed is not None and \
+            strategy.caps.speed < game.pursuer_speed else None
     doc = {"format": FORMAT, "version": VERSION, "kind": kind, "written_by": f"kpdyn {__version__}",
            "game": _game_dict(game), "limits": _limits_dict(limits), "cruise_speed": cruise_speed}
     if kind == "solution":
         doc.update(outcome=obj.outcome, method=obj.method, message=obj.message,
-                   strategy=_strategy_dict(obj.strategy), evader_certificate=_certificate_dict(obj.evader_certificate),
+                   strategy=_strategy_dict(strategy), evader_certificate=_certificate_dict(obj.evader_certificate),
                    check=_check_dict(obj.check), stats=_table(obj.stats), timings=_table(obj.timings))
     elif kind == "strategy":
-        doc["strategy"] = _strategy_dict(obj)
+        doc["strategy"] = _strategy_dict(strategy)
     else:
         doc["evader_certificate"] = _certificate_dict(obj)
     return _layout(doc, 0) + "\n"
+
+
+def _with_cruise(strategy: Strategy, cruise_speed: float | None) -> Strategy:
+    """`strategy` with `cruise_speed` as its speed cap, if it has none (files before caps existed)."""
+    if cruise_speed is None or strategy.caps.speed is not None:
+        return strategy
+    return Strategy(strategy.nodes, strategy.hub, replace(strategy.caps, speed=cruise_speed))
 
 
 def _layout(value, depth: int) -> str:
@@ -248,7 +262,13 @@ def _strategy(data, game: Game) -> Strategy | None:
         return None
     nodes = tuple(_at(f"nodes[{i}]", _node, nd, game) for i, nd in enumerate(field(data, "nodes", "a list")))
     hub = None if field(data, "hub", "a list", null=True) is None else _points(data, "hub", game.pursuers)
-    return Strategy(nodes, hub)
+    caps = _at("caps", _caps, field(data, "caps", "an object")) if "caps" in data else Caps()
+    return Strategy(nodes, hub, caps)
+
+
+def _caps(data) -> Caps:
+    return Caps(*(field(data, key, "a number", null=True) if key in data else None
+                  for key in ("speed", "acceleration", "creep")))
 
 
 def _certificate(data):
@@ -300,6 +320,7 @@ def _document(data, source: str) -> Document:
     strategy = certificate = None
     if kind in ("solution", "strategy"):
         strategy = _at("strategy", _strategy, top("strategy", "an object", null=kind == "solution"), game)
+        strategy = None if strategy is None else _with_cruise(strategy, cruise)
     if kind in ("solution", "evader-certificate"):
         certificate = _at("evader_certificate", _certificate,
                           top("evader_certificate", "an object", null=kind == "solution"))

@@ -1,8 +1,9 @@
 """Re-verify a saved certificate (`kpdyn check FILE`) against the game it reports.
 
-Nothing in the file is trusted but the game, the limits and the cruise speed: a pursuer strategy
-is re-checked by the independent checker of its motion model (kinematic, or the dynamic one at the
-cruise speed it was certified in), an evader certificate is recomputed from the game. Evader
+Nothing in the file is trusted but the game, the limits and the strategy's caps: a pursuer strategy
+is re-checked by the independent checker of its motion model (kinematic, or the dynamic one), at
+the caps it records (the checker first checks that the game allows them), an evader certificate is
+recomputed from the game. Evader
 certificate kinds other than `"angular"` plug in with `register_check`.
 """
 
@@ -59,7 +60,7 @@ def register_check(kind: str, check: Callable) -> None:
     _CHECKS[kind] = check
 
 
-def _strategy_checks(game: Game, limits, cruise_speed, strategy, claim_hub: bool) -> list[Check]:
+def _strategy_checks(game: Game, limits, strategy, claim_hub: bool) -> list[Check]:
     if limits is None:
         from .kinematic.checker import check_strategy
 
@@ -71,11 +72,14 @@ def _strategy_checks(game: Game, limits, cruise_speed, strategy, claim_hub: bool
         if limits.max_jerk is not None or limits.norm != "euclidean":  # the checker would not be sound
             raise InvalidInputError(f"the dynamic checker models double integrators with a Euclidean bound: cannot "
                                     f"re-check limits with max_jerk={limits.max_jerk!r}, norm={limits.norm!r}")
-        cruise = game.pursuer_speed if cruise_speed is None else cruise_speed
-        report = check_strategy(game.with_speed(cruise), limits, strategy)
-        where = (f"dynamic game, max acceleration {limits.max_acceleration:g}, "
-                 + (f"at the cruise speed {cruise:g} (top speed {game.pursuer_speed:g})" if cruise != game.pursuer_speed
-                    else f"pursuer speed {game.pursuer_speed:g}"))
+        caps = strategy.caps
+        report = check_strategy(game, limits, strategy)  # at the strategy's caps
+        where = (f"dynamic game, max acceleration {limits.max_acceleration:g}, pursuer speed {game.pursuer_speed:g}"
+                 + (f"; the pursuers cap themselves at speed {caps.speed:g}" if caps.speed is not None
+                    and caps.speed != game.pursuer_speed else "")
+                 + (f", acceleration {caps.acceleration:g}" if caps.acceleration is not None
+                    and caps.acceleration != limits.max_acceleration else "")
+                 + (f", creep {caps.creep:.4g}" if caps.creep is not None else ""))
     detail = f"{report.nodes_checked} nodes, {report.edges_checked} edges ({where})"
     if not report.ok:
         more = f" (+{len(report.violations) - 1} more)" if len(report.violations) > 1 else ""
@@ -156,7 +160,7 @@ def recheck(document: Document) -> RecheckReport:
         raise InvalidInputError(f"document must be a kpdyn.persistence.Document, got {type(document).__name__}")
     game, value = document.game, document.value
     if document.kind == "strategy":
-        checks = _strategy_checks(game, document.limits, document.cruise_speed, value, False)
+        checks = _strategy_checks(game, document.limits, value, False)
     elif document.kind == "evader-certificate":
         checks = _certificate_checks(game, value, document.limits)
     else:
@@ -178,7 +182,7 @@ def _solution_checks(document: Document, sol: Solution) -> list[Check]:
         if sol.outcome == "pursuers":
             return [Check("strategy", False, "the outcome 'pursuers' needs a strategy, there is none")]
         return [Check("outcome", True, "undecided, without a strategy: the file claims nothing to re-verify")]
-    checks = _strategy_checks(game, document.limits, document.cruise_speed, sol.strategy, sol.outcome == "pursuers")
+    checks = _strategy_checks(game, document.limits, sol.strategy, sol.outcome == "pursuers")
     if sol.outcome == "undecided" and checks[0].ok:
         anchors = sorted({nd.anchor for nd in sol.strategy.nodes})
         checks.append(Check("outcome", True, f"undecided: the strategy wins from its own nodes, at anchors {anchors}"))

@@ -9,14 +9,20 @@ from .layout import Layout
 __all__ = ["solve", "critical_speed"]
 
 
-def _dynamic_only(limits, cruise_ladder):
-    if limits is None and cruise_ladder is not None:
-        raise InvalidInputError(f"cruise_ladder applies to the dynamic game only (give limits), got {cruise_ladder!r}")
-    return {} if cruise_ladder is None else {"cruise_ladder": cruise_ladder}
+_UNSET = object()  # an option that was not given (None means something for `creep`)
+
+
+def _dynamic_only(limits, **options):
+    """The dynamic-only options that were given; refused without `limits`."""
+    given = {name: value for name, value in options.items() if value is not _UNSET}
+    if limits is None and given:
+        name, value = next(iter(given.items()))
+        raise InvalidInputError(f"{name} applies to the dynamic game only (give limits), got {value!r}")
+    return given
 
 
 def solve(game: Game, *, limits=None, method: str = "general", tol: float = 1e-9, max_rounds: int = 16,
-          evader: str = "auto", h: float | None = None, progress=None, cruise_ladder=None):
+          evader: str = "auto", h: float | None = None, progress=None, cruise_ladder=_UNSET, creep=_UNSET):
     """Certified verdict for `game`, a `kpdyn.Solution`; with `limits` (a `kpdyn.Limits`) for
     acceleration-bounded pursuers (`kpdyn.dynamic.solve`), else the kinematic game
     (`kpdyn.kinematic.solve`, which documents every option).
@@ -25,12 +31,14 @@ def solve(game: Game, *, limits=None, method: str = "general", tol: float = 1e-9
     in (0, 1); `max_rounds` (>= 1): highest rank of the strategy; `evader`: "auto", "angular",
     "grid" or "none", with grid cell side `h` (distance units); `progress`: None, True (lines on
     stderr for a long run) or `progress(phase, seconds)`; `cruise_ladder` (dynamic game only):
-    fractions of the pursuer speed to try when full speed is not certified.
+    fractions of the pursuer speed to try when full speed is not certified; `creep` (dynamic game
+    only): braking time from the creep speed of repositions and close-ins, as a fraction of the
+    shortest pass time (None: they go at full speed).
 
     Refused up front (`InvalidInputError`): more than `n(n-1)` pursuers for `n` anchors, and a
     pursuer-strategy search beyond `n = 64` anchors (`n = 32` with two or more pursuers).
     """
-    ladder = _dynamic_only(limits, cruise_ladder)
+    ladder = _dynamic_only(limits, cruise_ladder=cruise_ladder, creep=creep)
     options = dict(method=method, tol=tol, max_rounds=max_rounds, evader=evader, h=h, progress=progress)
     if limits is None:
         from .kinematic.solve import solve as kinematic
@@ -44,7 +52,7 @@ def solve(game: Game, *, limits=None, method: str = "general", tol: float = 1e-9
 def critical_speed(layout: Layout, pursuers: int, *, limits=None, tol: float = 1e-3, evader_speed: float = 1.0,
                    capture_radius: float = 0.0, method: str = "general", k_max: float = 2.0, scan: int = 4,
                    progress=None, evader: str = "auto", h: float | None = None, max_rounds: int = 16,
-                   cruise_ladder=None, solver=None, evader_waits: bool = True):
+                   cruise_ladder=_UNSET, solver=None, evader_waits: bool = True, creep=_UNSET):
     """Certified bracket `kpdyn.SpeedBracket` of the critical speed ratio k* of `layout` with
     `pursuers` pursuers; with `limits` for the dynamic game (`kpdyn.dynamic.critical_speed`), else
     the kinematic one (`kpdyn.kinematic.critical_speed`, which documents the search).
@@ -52,12 +60,12 @@ def critical_speed(layout: Layout, pursuers: int, *, limits=None, tol: float = 1
     `tol`: bracket resolution in (0, 1); `evader_speed`, `capture_radius`: as in `kpdyn.Game`;
     `method`, `evader`, `h`, `max_rounds`: as in `solve`; `k_max`: highest speed ratio probed;
     `scan`: probes below the bisected bracket; `progress`: None, True (lines on stderr for a long
-    run) or `progress(k, solution)` after each probe; `cruise_ladder`: dynamic game only;
+    run) or `progress(k, solution)` after each probe; `cruise_ladder`, `creep`: dynamic game only;
     `solver` (kinematic game only): another decider of each probe, `solver(game, method=...,
     evader="none", max_rounds=...)` returning an object with an `outcome`; `evader_waits=False`:
     the evader must pass at once on every arrival (see `kpdyn.Game`).
     """
-    ladder = _dynamic_only(limits, cruise_ladder)
+    ladder = _dynamic_only(limits, cruise_ladder=cruise_ladder, creep=creep)
     if solver is not None:
         if limits is not None:
             raise InvalidInputError("solver applies to the kinematic game only (the dynamic one decides its probes "

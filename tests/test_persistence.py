@@ -1,6 +1,7 @@
 """Result objects pickle and deep-copy; certificates save, load and re-check (issue 12)."""
 
 import copy
+import dataclasses
 import pickle
 
 import numpy as np
@@ -115,8 +116,12 @@ def partial():
 
 @pytest.fixture(scope="module")
 def cruising():
-    """A dynamic win certified at the cruise speed 0.81 < 0.9: the check must run at 0.81."""
-    return kpdyn.solve(kpdyn.Game(kpdyn.regular_polygon(4), 1, 0.9, capture_radius=0.02), limits=Limits(50.0))
+    """A dynamic win of the game at k = 0.9 whose strategy was certified at the cruise speed 0.81:
+    the check must run at 0.81, the speed cap the strategy records."""
+    game = kpdyn.Game(kpdyn.regular_polygon(4), 1, 0.9, capture_radius=0.02)
+    sol = kpdyn.solve(game.with_speed(0.81), limits=Limits(50.0))
+    assert sol.outcome == "pursuers"
+    return dataclasses.replace(sol, game=game, stats={**sol.stats, "cruise speed": 0.81})
 
 
 def _same_strategy(a, b):
@@ -171,15 +176,26 @@ def test_the_kinds_of_solution_saved(pentagon_two, evader, partial, dynamic):
 
 def test_dynamic_check_runs_at_the_cruise_speed(cruising, tmp_path, capsys):
     assert cruising.stats["cruise speed"] == pytest.approx(0.81)
+    assert cruising.strategy.caps.speed == pytest.approx(0.81) and cruising.strategy.caps.acceleration == 50.0
     path = kpdyn.save(cruising, tmp_path / "c.json")
-    assert json.loads(path.read_text())["cruise_speed"] == pytest.approx(0.81)
-    code, out = _check_cli(path, capsys)
-    assert code == 0 and "at the cruise speed 0.81 (top speed 0.9)" in out.out
     data = json.loads(path.read_text())
-    data["cruise_speed"] = None  # at full speed the strategy is not certified
+    assert data["cruise_speed"] == pytest.approx(0.81) and data["strategy"]["caps"]["speed"] == pytest.approx(0.81)
+    code, out = _check_cli(path, capsys)
+    assert code == 0 and "the pursuers cap themselves at speed 0.81" in out.out
+    data["strategy"]["caps"]["speed"] = 0.95  # faster than the game allows
     path.write_text(json.dumps(data))
     code, out = _check_cli(path, capsys)
-    assert code == 1 and "strategy: FAILED" in out.out and out.out.strip().endswith("NOT verified")
+    assert code == 1 and "faster than the pursuer speed 0.9" in out.out and out.out.strip().endswith("NOT verified")
+
+
+def test_old_files_without_caps_use_the_cruise_speed(cruising, tmp_path, capsys):
+    path = kpdyn.save(cruising, tmp_path / "c.json")
+    data = json.loads(path.read_text())
+    del data["strategy"]["caps"]
+    path.write_text(json.dumps(data))
+    assert kpdyn.load(path).strategy.caps.speed == pytest.approx(0.81)
+    code, out = _check_cli(path, capsys)
+    assert code == 0, out.out
 
 
 def _tamper(path, change):

@@ -3,8 +3,12 @@
 It shares no code with the dynamic synthesis. Interception is decided in the time domain, by the
 quadratic `|x - b(tau)|^2 - rho(tau)^2` on the linear part of the reach. Braking delays are
 taken per pursuer from the length of its own move: a rest-to-rest move of length `d` peaks at
-`min(v, sqrt(a d))`, so braking from it takes at most that over `a`. Response times are computed
-forwards, with the closed-form rest-to-rest time. Ranks, anchors, fixed pursuer labels and the
+`min(u, sqrt(a d))` (`u` the strategy's creep speed for repositions and close-ins), so braking
+from it takes at most that over `a`. Speed, acceleration and creep are the strategy's caps, after
+checking that the game and limits allow them. Response times are computed
+forwards, with the closed-form rest-to-rest time. A close-in walk that leaves the convex inner
+region is checked in the exact region instead, by witnesses on a fine time grid at samples of the
+walk (`walk_holds`, a Lipschitz argument). Ranks, anchors, fixed pursuer labels and the
 hub are checked by the skeleton shared with the kinematic checker (`check_nodes`).
 """
 
@@ -12,16 +16,19 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 
 from ..game import Game
 from ..kinematic.checker import CheckReport, check_nodes
+from ..kinematic.strategy import Caps
 from .limits import Limits
 
-__all__ = ["check_strategy", "inside_inner", "move_time"]
+__all__ = ["check_strategy", "inside_inner", "move_time", "margin_lower_bounds", "walk_holds"]
 
 
 def _peak_brake(d: float, v: float, a: float) -> float:
-    return min(v, math.sqrt(a * d)) / a
+    """Braking time from the peak speed of a rest-to-rest move of length `d` capped at speed `v`."""
+    return min(v, math.sqrt(a * max(d, 0.0))) / a
 
 
 def move_time(d: float, v: float, a: float) -> float:
@@ -62,13 +69,85 @@ def inside_inner(game: Game, limits: Limits, source: int, target: int, point, de
     return min(qa * t * t + qb * t + qc for t in candidates) <= 0.0
 
 
+def _reach_from_rest(t: np.ndarray, v: float, a: float) -> np.ndarray:
+    return np.where(t <= v / a, 0.5 * a * t * t, v * t - 0.5 * v * v / a)
+
+
+def margin_lower_bounds(game: Game, limits: Limits, source: int, target: int, points, delay: float,
+                        resolution: float) -> np.ndarray:
+    """Lower bounds `(P,)` (distance units) on the margin of pursuers that brake for `delay`, stop
+    at `points (P, 2)` and start from rest: `max_tau r + D(tau - delay) - |x - b(tau)|` over
+    `delay <= tau <= T`, `-inf` if `delay > T`.
+
+    Every value is attained at some `tau` (a witness), so it is a lower bound whatever the shape
+    of the function. The witnesses are a grid with spacing `resolution / (v + v_e)` (the function
+    is `(v + v_e)`-Lipschitz in `tau`, so the bound is within `resolution / 2` of the maximum),
+    refined by golden-section steps around the best one.
+    """
+    p = game.layout.anchors
+    ve, v, a, r = game.evader_speed, game.pursuer_speed, limits.max_acceleration, game.capture_radius
+    x = np.asarray(points, float).reshape(-1, 2)
+    d = p[target] - p[source]
+    T = math.hypot(d[0], d[1]) / ve
+    if delay > T:
+        return np.full(len(x), -np.inf)
+    velocity = d / T  # of the ball
+    rel = x - p[source]
+
+    def value(tau):  # tau (P, G)
+        bx, by = velocity[0] * tau, velocity[1] * tau
+        return r + _reach_from_rest(tau - delay, v, a) - np.hypot(rel[:, :1] - bx, rel[:, 1:] - by)
+
+    step = resolution / (v + ve)
+    count = int(min(max(math.ceil((T - delay) / step), 8), 20000)) + 1
+    grid = np.linspace(delay, T, count)
+    vals = value(np.broadcast_to(grid, (len(x), count)))
+    best = vals.max(axis=1)
+    centre = grid[vals.argmax(axis=1)]
+    width = (T - delay) / (count - 1)
+    lo, hi = np.maximum(centre - width, delay), np.minimum(centre + width, T)
+    g = (math.sqrt(5) - 1) / 2
+    for _ in range(30):
+        m1, m2 = hi - g * (hi - lo), lo + g * (hi - lo)
+        f = value(np.stack([m1, m2], axis=1))
+        best = np.maximum(best, f.max(axis=1))
+        left = f[:, 0] >= f[:, 1]
+        lo, hi = np.where(left, lo, m1), np.where(left, m2, hi)
+    return best
+
+
+def walk_holds(game: Game, limits: Limits, source: int, target: int, start, end, delay: float, slack: float,
+               spacing: float, resolution: float | None = None) -> bool:
+    """Does a pursuer creeping straight from `start` to `end` (braking within `delay`) hold the lane
+    `source -> target` at every point of the walk?
+
+    The margin is 1-Lipschitz in the stop point, so between two points `l` apart with margins
+    `m1, m2` it is at least `(m1 + m2 - l) / 2`: samples `spacing` apart whose neighbours' lower
+    bounds sum to at least `l + 2 slack` prove it. `resolution` (default `4 spacing`) is that of
+    the witnesses (`margin_lower_bounds`); the golden-section refinement usually does far better.
+    """
+    start, end = np.asarray(start, float), np.asarray(end, float)
+    length = math.dist(start, end)
+    count = max(math.ceil(length / spacing), 1) + 1
+    pts = start + (end - start) * np.linspace(0.0, 1.0, count)[:, None]
+    mu = margin_lower_bounds(game, limits, source, target, pts, delay, resolution or 4 * spacing)
+    return bool(np.all(mu[:-1] + mu[1:] >= length / (count - 1) + 2 * slack)) if count > 1 else bool(mu[0] >= slack)
+
+
 def check_strategy(game: Game, limits: Limits, strategy, *, tol: float = 1e-12) -> CheckReport:
-    """Re-verify every node and edge of `strategy` for pursuers bounded by `limits`.
+    """Re-verify every node and edge of `strategy` for pursuers bounded by `limits`, at the
+    strategy's caps (speed, acceleration, and the creep speed of repositions and close-ins).
 
     `tol` (relative to the layout diameter) is the slack a blocking pursuer must have.
     """
+    caps = getattr(strategy, "caps", None) or Caps()
+    problem = caps.violation(game.pursuer_speed, limits.max_acceleration)
+    if problem:
+        return CheckReport(False, (problem,), 0, 0)
+    v, a, u = caps.resolve(game.pursuer_speed, limits.max_acceleration)
+    game, limits = game.with_speed(v), Limits(a)  # the pursuers hold themselves to the caps
     p, m = game.layout.anchors, game.pursuers
-    v, a, r = game.pursuer_speed, limits.max_acceleration, game.capture_radius
+    r = game.capture_radius
 
     def inside(s, t, point, delay, slack):
         return inside_inner(game, limits, s, t, point, delay, slack)
@@ -79,26 +158,26 @@ def check_strategy(game: Game, limits: Limits, strategy, *, tol: float = 1e-12) 
         if r <= 0:
             return ["closes in, but with capture radius 0 no pursuer is at the anchor"]
         problems = []
+        walks = []
+        for j in range(m):
+            d = math.dist(x[j], p[s])
+            walks.append((p[s] + (x[j] - p[s]) * (0.5 * r / d), _peak_brake(d - 0.5 * r, u, a)))
         for t in (t for t in range(game.layout.n) if t != s):
-            ok = False
-            for j in range(m):
-                d = math.dist(x[j], p[s])
-                q = p[s] + (x[j] - p[s]) * (0.5 * r / d)
-                delay = _peak_brake(d - 0.5 * r, v, a)
-                if inside(s, t, x[j], delay, slack) and inside(s, t, q, delay, slack):
-                    ok = True
-                    break
-            if not ok:
+            # the convex inner region (both ends suffice), else the exact region, sampled
+            if not any(inside(s, t, x[j], delay, slack) and inside(s, t, q, delay, slack)
+                       for j, (q, delay) in enumerate(walks)) and \
+                    not any(walk_holds(game, limits, s, t, x[j], q, delay, slack, r / 32)
+                            for j, (q, delay) in enumerate(walks)):
                 problems.append(f"closes in but lane {s}->{t} is not held on the walk in")
         return problems
 
     def held(s, t, x, y, slack):
-        return any(inside(s, t, x[j], _peak_brake(math.dist(x[j], y[j]), v, a), slack)
-                   and inside(s, t, y[j], _peak_brake(math.dist(x[j], y[j]), v, a), slack) for j in range(m))
+        return any(inside(s, t, x[j], _peak_brake(math.dist(x[j], y[j]), u, a), slack)
+                   and inside(s, t, y[j], _peak_brake(math.dist(x[j], y[j]), u, a), slack) for j in range(m))
 
     def response(s, t, x, y, z):
         T = game.pass_time(s, t)
-        worst = max(_peak_brake(math.dist(x[j], y[j]), v, a)
+        worst = max(_peak_brake(math.dist(x[j], y[j]), u, a)
                     + move_time(max(math.dist(x[j], z[j]), math.dist(y[j], z[j])), v, a) for j in range(m))
         return f"needs {worst:.9g} > pass time {T:.9g}" if worst > T else None
 

@@ -101,9 +101,8 @@ def critical_speed_curve(layout: Layout, pursuers: int, accelerations, *, tol: f
     best = None  # (high, solution) of the lowest certified high so far
     for i, (a, b) in enumerate(zip(acc, brackets)):
         if best is not None and best[0] < high[i]:
-            sol = best[1]
-            cruise = sol.game.with_speed(sol.stats.get("cruise speed", sol.game.pursuer_speed))
-            if check_strategy(cruise, Limits(float(a)), sol.strategy).ok:
+            sol = best[1]  # its caps hold the pursuers to the speed and acceleration it was found at
+            if check_strategy(sol.game, Limits(float(a)), sol.strategy).ok:
                 high[i], carried[i] = best[0], True
         if b.high_solution is not None and (best is None or b.high < best[0]):
             best = (b.high, b.high_solution)

@@ -151,20 +151,24 @@ def _tolerance(game: Game, tol) -> float:
     return t
 
 
-def lane_margin_from_rest(game: Game, limits: Limits, lane: Lane, points, *, tol: float | None = None):
+def lane_margin_from_rest(game: Game, limits: Limits, lane: Lane, points, *, tol: float | None = None,
+                          delay: float = 0.0):
     """Margin `mu_l` (distance units) of pursuers at rest at `points (..., 2)` for `lane`.
 
     Positive inside. The value is attained (a lower bound) and within `tol` (distance units,
-    default `1e-9` of the layout diameter) of the exact maximum.
+    default `1e-9` of the layout diameter) of the exact maximum. With `delay > 0` (time units)
+    the pursuers start only that long after the pass: `max_{delay <= tau <= T} r + D(tau - delay)
+    - |x - b(tau)|`, the margin of a pursuer that first brakes for at most `delay` and stops at
+    `x`. It is 1-Lipschitz in `x`.
     """
     _check(game, limits)
     x = _points("points", points)
     ps, e, T = _lane_geometry(game, lane)
     flat = x.reshape(-1, 2)
     P = len(flat)
-    g = _reach_function(game.capture_radius, game.pursuer_speed, limits.max_acceleration, np.zeros(P))
+    g = _reach_function(game.capture_radius, game.pursuer_speed, limits.max_acceleration, np.full(P, float(delay)))
     beta = np.repeat((-game.evader_speed * e)[None, :], P, axis=0)
-    low, _ = maximise_reach(g, flat - ps, beta, np.zeros(P), np.full(P, T), _tolerance(game, tol))
+    low, _ = maximise_reach(g, flat - ps, beta, np.full(P, float(delay)), np.full(P, T), _tolerance(game, tol))
     return low.reshape(x.shape[:-1])
 
 

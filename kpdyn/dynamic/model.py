@@ -1,7 +1,10 @@
 """The synthesis model of acceleration-bounded pursuers: sound inner regions and reaches.
 
-Every move of a strategy is a straight rest-to-rest move, so at any instant a pursuer can brake
-within `delay = v/a` and the brake point lies on the rest of its segment (its plan stops by then).
+Every move of a strategy is a straight rest-to-rest move. Repositions and close-in walks, made
+while the ball rests, *creep*: their speed is capped at `u` (the strategy's `caps.creep`), so at
+any instant a pursuer can brake within `delay = u/a` and the brake point lies on the rest of its
+segment (its plan stops by then). Time spent creeping costs the pursuers nothing: the evader
+gains nothing by waiting, and every move still ends. Responses to a pass go at top speed `v`.
 Hence (docs/model.md section 5):
 
 - a lane is *held* through a move by a pursuer whose whole segment lies in the lane's inner region
@@ -10,9 +13,14 @@ Hence (docs/model.md section 5):
   within the pass time: distance at most `R(T - delay)` from both ends of its segment
   (`profiles.rest_to_rest_distance`; the distance to a segment is largest at an end);
 - a node *closes in* if some pursuer is within `r` of the anchor, or every lane out of it is
-  held by a pursuer whose walk to the point at distance `r/2` from the anchor stays in its inner
-  region; the walk then ends in capture. With `r = 0` only the first case remains: a pursuer that
-  must brake cannot reach the apex of a lane's region in time.
+  held by a pursuer whose walk to the point at distance `r/2` from the anchor stays in its
+  region; the walk then ends in capture. The walk stays in the convex inner region (both ends
+  suffice), or in the exact region of a pursuer that brakes for `delay` and then starts from
+  rest (`interception.lane_margin_from_rest`), which near the anchor is much larger: it holds
+  the capture tube around the lane. That region is not convex, but its margin is 1-Lipschitz,
+  so samples of the walk `h = r/16` apart with margin at least `h + delta` hold it throughout
+  (`WALK_SPACING`). With `r = 0` only the first case remains: a pursuer that must brake cannot
+  reach the apex of a lane's region in time.
 """
 
 from __future__ import annotations
@@ -21,16 +29,20 @@ import numpy as np
 
 from ..game import Game
 from ..kinematic.regions import margins
-from .interception import inner_lanes
+from ..kinematic.strategy import Caps
+from .interception import inner_lanes, lane_margin_from_rest
 from .limits import Limits
 from .profiles import rest_to_rest_distance
 
-__all__ = ["DynamicModel", "braking_delay", "walk_points"]
+__all__ = ["DynamicModel", "braking_delay", "walk_points", "walk_samples", "WALK_SPACING"]
+
+WALK_SPACING = 1.0 / 16  # samples of a close-in walk, in units of the capture radius
 
 
-def braking_delay(game: Game, limits: Limits) -> float:
-    """Longest time (time units) a pursuer at speed <= `pursuer_speed` needs to stop."""
-    return game.pursuer_speed / limits.max_acceleration
+def braking_delay(game: Game, limits: Limits, creep: float | None = None) -> float:
+    """Longest time (time units) a pursuer moving at most at `creep` (default `pursuer_speed`) needs to stop."""
+    v = game.pursuer_speed if creep is None else min(creep, game.pursuer_speed)
+    return v / limits.max_acceleration
 
 
 def walk_points(game: Game, anchor: int, x: np.ndarray) -> np.ndarray:
@@ -43,12 +55,27 @@ def walk_points(game: Game, anchor: int, x: np.ndarray) -> np.ndarray:
     return p + d * scale[:, None]
 
 
-class DynamicModel:
-    """`lanes`, `reach` and `closes_in` of the synthesis for double integrators (see module doc)."""
+def walk_samples(x: np.ndarray, q: np.ndarray, spacing: float) -> tuple[np.ndarray, np.ndarray]:
+    """Points at most `spacing` apart on each walk `x[j] -> q[j]`, ends included: `(P, 2)`, owner `(P,)`."""
+    lengths = np.hypot(*(q - x).T)
+    counts = np.maximum(np.ceil(lengths / spacing).astype(int), 1) + 1
+    owner = np.repeat(np.arange(len(x)), counts)
+    frac = np.concatenate([np.linspace(0.0, 1.0, c) for c in counts])
+    return x[owner] + (q - x)[owner] * frac[:, None], owner
 
-    def __init__(self, game: Game, limits: Limits):
+
+class DynamicModel:
+    """`lanes`, `reach` and `closes_in` of the synthesis for double integrators (see module doc).
+
+    `creep`: the speed cap of repositions and close-ins (distance / time; None: full speed);
+    `caps` records it, with the game's speed and the acceleration, on the strategy.
+    """
+
+    def __init__(self, game: Game, limits: Limits, creep: float | None = None):
         self.game, self.limits = game, limits
-        self.delay = braking_delay(game, limits)
+        self.delay = braking_delay(game, limits, creep)
+        self.caps = Caps(game.pursuer_speed, limits.max_acceleration,
+                         None if creep is None else min(creep, game.pursuer_speed))
         layout = game.layout
         self._lanes = [inner_lanes(game, limits, layout.lanes_from(s), delay=self.delay) for s in range(layout.n)]
         self._reach = []
@@ -68,5 +95,24 @@ class DynamicModel:
         if self.game.capture_radius <= 0:
             return False
         ls = self._lanes[s]
-        held = (margins(ls, x) >= delta) & (margins(ls, walk_points(self.game, s, x)) >= delta)  # (m, L)
-        return bool(held.any(axis=0).all())
+        q = walk_points(self.game, s, x)
+        held = (margins(ls, x) >= delta) & (margins(ls, q) >= delta)  # (m, L)
+        if held.any(axis=0).all():
+            return True
+        return bool((held | self._walk_holds(s, x, q, delta, ~held.any(axis=0))).any(axis=0).all())
+
+    def _walk_holds(self, s: int, x: np.ndarray, q: np.ndarray, delta: float, lanes: np.ndarray) -> np.ndarray:
+        """`(m, L)`: pursuer `j` holds lane `l` (only those in `lanes`) on all of its walk `x[j] -> q[j]`,
+        by the exact region after braking, sampled (see module doc)."""
+        h = WALK_SPACING * self.game.capture_radius
+        points, owner = walk_samples(x, q, h)
+        ls = self._lanes[s]
+        held = np.zeros((len(x), len(ls)), dtype=bool)
+        out = self.game.layout.lanes_from(s)
+        for li in np.flatnonzero(lanes):
+            lane = next(lane for lane in out if lane.target == ls.targets[li])
+            mu = lane_margin_from_rest(self.game, self.limits, lane, points, delay=self.delay)
+            worst = np.full(len(x), np.inf)
+            np.minimum.at(worst, owner, mu)
+            held[:, li] = worst >= h + delta
+        return held

@@ -43,12 +43,30 @@ def _limits(limits) -> Limits:
 
 
 CRUISE_LADDER = (1.0, 0.9, 0.8, 0.7)
+CREEP = 0.001  # braking from the creep speed takes this fraction of the shortest pass time
+
+
+def creep_speed(game: Game, limits: Limits, creep: float | None) -> float | None:
+    """The creep speed (distance / time) of repositions and close-ins: braking from it takes
+    `creep` times the shortest pass time; None (no creep) for `creep=None`."""
+    if creep is None:
+        return None
+    return min(game.pursuer_speed, creep * limits.max_acceleration * game.layout.shortest_lane / game.evader_speed)
+
+
+def _creep(creep) -> float | None:
+    if creep is None:
+        return None
+    c = number("creep", creep)
+    if not 0 < c <= 1:
+        raise InvalidInputError(f"creep must be a fraction in (0, 1] of the shortest pass time, or None, got {creep!r}")
+    return c
 
 
 def _solve_at(game: Game, limits: Limits, method: str, tol: float, max_rounds: int, evader: str, h,
-              progress=None) -> Solution:
+              progress=None, creep: float | None = CREEP) -> Solution:
     t0 = time.perf_counter()
-    model = DynamicModel(game, limits)
+    model = DynamicModel(game, limits, creep_speed(game, limits, creep))
     lanes = inner_lanes(game, limits, delay=model.delay)
     seconds = time.perf_counter() - t0
     if progress is not None:
@@ -76,7 +94,8 @@ def _rung_timings(timings, fraction, sol):
 
 
 def solve(game: Game, limits: Limits, *, method: str = "general", tol: float = 1e-9, max_rounds: int = 16,
-          cruise_ladder=CRUISE_LADDER, evader: str = "auto", h: float | None = None, progress=None) -> Solution:
+          cruise_ladder=CRUISE_LADDER, evader: str = "auto", h: float | None = None, progress=None,
+          creep: float | None = CREEP) -> Solution:
     """Decide `game` for pursuers bounded by `limits` (see `kpdyn.kinematic.solve` for the options).
 
     Needs `game.capture_radius > 0` to certify a pursuer win (see `model`); with `r = 0` the
@@ -92,6 +111,11 @@ def solve(game: Game, limits: Limits, *, method: str = "general", tol: float = 1
     valid here because bounded acceleration only weakens the pursuers. They are tried in the game
     itself only, never in a slower cruise game (an evader win there says nothing about this one).
 
+    Repositions and close-ins *creep* (`model`): braking from their speed takes `creep` times
+    the shortest pass time (None: they go at full speed, braking takes `v/a`). The speed, the
+    acceleration and the creep speed are recorded in `solution.strategy.caps`, so
+    `check_strategy(solution.game, limits, solution.strategy)` checks the result as played.
+
     `progress` as in `kpdyn.kinematic.solve`; `solution.timings` holds every phase, those of a
     slower cruise rung prefixed `cruise 0.9: `.
     """
@@ -99,6 +123,7 @@ def solve(game: Game, limits: Limits, *, method: str = "general", tol: float = 1
         raise InvalidInputError(f"game must be a kpdyn.Game, got {type(game).__name__}")
     limits = _limits(limits)
     ladder = _ladder(cruise_ladder)
+    creep = _creep(creep)
     check_options(game, method=method, tol=tol, max_rounds=max_rounds, evader=evader, h=h)
     report = reporter(progress)
     timings = {}
@@ -120,7 +145,8 @@ def solve(game: Game, limits: Limits, *, method: str = "general", tol: float = 1
     first = None
     for fraction in ladder:
         cruise = game.with_speed(game.pursuer_speed * fraction)
-        sol = _solve_at(cruise, limits, method, tol, max_rounds, evader if fraction == 1.0 else "none", h, report)
+        sol = _solve_at(cruise, limits, method, tol, max_rounds, evader if fraction == 1.0 else "none", h, report,
+                        creep)
         _rung_timings(timings, fraction, sol)
         first = first or sol
         if sol.outcome == "evader" or (sol.outcome == "pursuers" and fraction == 1.0):
@@ -152,11 +178,12 @@ def _ladder(cruise_ladder) -> tuple[float, ...]:
 def critical_speed(layout: Layout, pursuers: int, limits: Limits, *, tol: float = 1e-3, evader_speed: float = 1.0,
                    capture_radius: float = 0.0, method: str = "general", k_max: float = 2.0, scan: int = 4,
                    progress=None, evader: str = "auto", h: float | None = None, max_rounds: int = 16,
-                   cruise_ladder=CRUISE_LADDER, known_low=None, evader_waits: bool = True) -> SpeedBracket:
+                   cruise_ladder=CRUISE_LADDER, known_low=None, evader_waits: bool = True,
+                   creep: float | None = CREEP) -> SpeedBracket:
     """Bracket the critical speed ratio with pursuers bounded by `limits`.
 
     Options as `kpdyn.kinematic.critical_speed` (`tol`, `capture_radius`, `method`, `progress`,
-    `evader`, `h`, `known_low`...), plus `cruise_ladder` (see `solve`).
+    `evader`, `h`, `known_low`...), plus `cruise_ladder` and `creep` (see `solve`).
     The acceleration bound is in distance / time^2, the same units as the layout and speeds.
 
     `low` is the kinematic evader bound (valid here: bounded acceleration only weakens the
@@ -165,6 +192,7 @@ def critical_speed(layout: Layout, pursuers: int, limits: Limits, *, tol: float 
     """
     limits = _limits(limits)
     ladder = _ladder(cruise_ladder)
+    creep = _creep(creep)
     options = dict(tol=tol, evader_speed=evader_speed, capture_radius=capture_radius, method=method, k_max=k_max,
                    scan=scan, progress=progress, evader=evader, h=h, max_rounds=max_rounds, evader_waits=evader_waits)
     tol, k_max = _check_bracket_options(layout, pursuers, options)
@@ -186,6 +214,6 @@ def critical_speed(layout: Layout, pursuers: int, limits: Limits, *, tol: float 
             known = (k, dyn_cert)
 
     def solver(game, **opts):  # the cruise ladder keeps the probes closer to monotone in k
-        return solve(game, limits, cruise_ladder=ladder, **opts)
+        return solve(game, limits, cruise_ladder=ladder, creep=creep, **opts)
 
     return _kinematic_critical_speed(layout, pursuers, solver=solver, known_low=known, **options)

@@ -1,7 +1,8 @@
 """`verify(game, limits, strategy)`: does a kinematic strategy survive acceleration limits?
 
 Each move of the strategy is flown as a straight rest-to-rest move by double integrators (with the
-jerk bound, if set, through Ruckig). The report has one row per edge and one per held lane.
+jerk bound, if set, through Ruckig), within the strategy's caps: repositions and close-ins at most
+at `caps.creep`, every move at most at `caps.speed` and `caps.acceleration`. The report has one row per edge and one per held lane.
 
 - *Response edges* (node, lane `s -> t`, response node). The pass takes `T`. The kinematic time
   is the longest single move over the pass speed (from either end of the node's reposition). The
@@ -110,7 +111,12 @@ def verify(game: Game, limits: Limits, strategy) -> VerifyReport:
         raise InvalidInputError(f"strategy must be a kpdyn Strategy (e.g. kpdyn.solve(game).strategy), got "
                                 f"{type(strategy).__name__}")
     t0 = time.perf_counter()
-    v, a = game.pursuer_speed, limits.max_acceleration
+    problem = strategy.caps.violation(game.pursuer_speed, limits.max_acceleration)
+    if problem:
+        raise InvalidInputError(f"strategy.caps do not fit the game and limits: {problem}")
+    v, a, u = strategy.caps.resolve(game.pursuer_speed, limits.max_acceleration)
+    game = game.with_speed(v)
+    limits = Limits(a, limits.max_jerk, limits.norm)
     layout = game.layout
     p = layout.anchors
     nodes = strategy.nodes
@@ -139,7 +145,7 @@ def verify(game: Game, limits: Limits, strategy) -> VerifyReport:
         else:
             y, kind = np.asarray(nodes[node.reposition].positions, float), "reposition"
         lengths = np.hypot(*(y - x).T)
-        delays = [_brake(_peak(d, v, a), limits) for d in lengths]
+        delays = [_brake(_peak(d, u, a), limits) for d in lengths]
         for t in out:
             z_id = node.responses.get(t)
             if z_id is not None:

@@ -14,6 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..game import Game
+from .strategy import Caps
 
 __all__ = ["CheckReport", "intercepts", "check_nodes", "check_strategy"]
 
@@ -121,10 +122,15 @@ def check_nodes(game: Game, strategy, *, closes_in, held, response, tol: float) 
 
 
 def check_strategy(game: Game, strategy, *, tol: float = 1e-12) -> CheckReport:
-    """Re-verify every node and edge of `strategy` for `game`.
+    """Re-verify every node and edge of `strategy` for `game`, at the strategy's speed cap.
 
     `tol` (relative to the layout diameter) is the slack a blocking pursuer must have.
     """
+    caps = getattr(strategy, "caps", None) or Caps()
+    problem = caps.violation(game.pursuer_speed)
+    if problem:
+        return CheckReport(False, (problem,), 0, 0)
+    game = game.with_speed(caps.resolve(game.pursuer_speed)[0])  # the pursuers hold themselves to the cap
     p, m = game.layout.anchors, game.pursuers
 
     def closes_in(s, x, slack):

@@ -9,7 +9,7 @@ import numpy as np
 
 from ..errors import InvalidInputError
 
-__all__ = ["Responses", "StrategyNode", "Strategy", "export_strategy"]
+__all__ = ["Caps", "Responses", "StrategyNode", "Strategy", "export_strategy"]
 
 
 class Responses(Mapping):
@@ -82,20 +82,78 @@ class StrategyNode:
         return StrategyNode, (self.anchor, self.positions, self.rank, self.reposition, self.responses)
 
 
+def _cap(name: str, value) -> float | None:
+    if value is None:
+        return None
+    try:
+        x = float(value)
+    except (TypeError, ValueError):
+        raise InvalidInputError(f"caps.{name} must be a number > 0 or None, got {value!r}") from None
+    if not (np.isfinite(x) and x > 0) or isinstance(value, bool):
+        raise InvalidInputError(f"caps.{name} must be a finite number > 0 or None, got {value!r}")
+    return x
+
+
+@dataclass(frozen=True)
+class Caps:
+    """Bounds the pursuers hold themselves to while they play a strategy (docs/model.md section 3).
+
+    - `speed`: top speed of every move (distance / time); None: the game's `pursuer_speed`.
+    - `acceleration`: top acceleration (distance / time^2) of a dynamic strategy; None: the
+      limits' `max_acceleration`.
+    - `creep`: top speed of repositions and close-in walks (distance / time), the moves made
+      while the ball rests; None: `speed`. Creeping keeps braking short, so the lanes held during
+      a move are nearly those held at rest; responses to a pass still go at `speed`.
+
+    A strategy certified with caps wins in every game whose pursuers are at least as fast and
+    at least as agile: the checkers verify it at the caps, after checking that the game allows them.
+    """
+
+    speed: float | None = None
+    acceleration: float | None = None
+    creep: float | None = None
+
+    def __post_init__(self):
+        for name in ("speed", "acceleration", "creep"):
+            object.__setattr__(self, name, _cap(name, getattr(self, name)))
+
+    def violation(self, speed: float, acceleration: float | None = None) -> str | None:
+        """Why a game with `speed` (and `acceleration`, dynamic) cannot play these caps, or None."""
+        if self.speed is not None and self.speed > speed * (1 + 1e-12):
+            return f"the strategy moves at {self.speed:.9g}, faster than the pursuer speed {speed:.9g}"
+        if self.acceleration is not None and acceleration is not None and \
+                self.acceleration > acceleration * (1 + 1e-12):
+            return (f"the strategy accelerates at {self.acceleration:.9g}, more than the max acceleration "
+                    f"{acceleration:.9g}")
+        if self.creep is not None and self.creep > (self.speed or speed) * (1 + 1e-12):
+            return f"the strategy creeps at {self.creep:.9g}, faster than its top speed {self.speed or speed:.9g}"
+        return None
+
+    def resolve(self, speed: float, acceleration: float | None = None) -> tuple[float, float | None, float]:
+        """`(speed, acceleration, creep)` the pursuers actually use in a game allowing `speed`, `acceleration`."""
+        v = min(speed, self.speed) if self.speed is not None else speed
+        a = acceleration if self.acceleration is None or acceleration is None else min(acceleration, self.acceleration)
+        return v, a, min(v, self.creep) if self.creep is not None else v
+
+
 @dataclass(frozen=True, eq=False)
 class Strategy:
-    """A finite ranked strategy; `hub` `(m, 2)` is a node configuration at every anchor, or None."""
+    """A finite ranked strategy; `hub` `(m, 2)` is a node configuration at every anchor, or None;
+    `caps` what the pursuers limit themselves to while playing it."""
 
     nodes: tuple[StrategyNode, ...]
     hub: np.ndarray | None
+    caps: Caps = Caps()
 
     def __post_init__(self):
         object.__setattr__(self, "nodes", tuple(self.nodes))
         if self.hub is not None:
             object.__setattr__(self, "hub", _frozen_array("hub", self.hub))
+        if not isinstance(self.caps, Caps):
+            raise InvalidInputError(f"caps must be a kpdyn Caps, got {type(self.caps).__name__}")
 
     def __reduce__(self):
-        return Strategy, (self.nodes, self.hub)
+        return Strategy, (self.nodes, self.hub, self.caps)
 
     @property
     def anchors_covered(self) -> tuple[int, ...]:
@@ -103,7 +161,7 @@ class Strategy:
         return tuple(sorted({node.anchor for node in self.nodes}))
 
 
-def export_strategy(synthesis, roots, hub=None) -> Strategy:
+def export_strategy(synthesis, roots, hub=None, caps: Caps = Caps()) -> Strategy:
     """Relabel the part of a synthesis reachable from `roots` into fixed-label nodes.
 
     `roots` are `(node id, labels)`: exported pursuer `j` is the node's pursuer `labels[j]`;
@@ -134,4 +192,4 @@ def export_strategy(synthesis, roots, hub=None) -> Strategy:
         responses = {t: visit(j, tuple(int(v) for v in perm[lab])) for t, (j, perm) in node.responses.items()}
         out.append(StrategyNode(node.anchor, node.positions[lab], node.rank, rep, Responses(responses)))
         done += 1
-    return Strategy(tuple(out), hub)
+    return Strategy(tuple(out), hub, caps)

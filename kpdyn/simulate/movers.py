@@ -13,6 +13,8 @@ A mover builds `Leg`s of constant-acceleration pieces (`motion`):
   `source -> target` that starts at `t0`, or None. Kinematic: the first root of
   `|x - b(tau)| = R + v tau`. Dynamic: brake, then accelerate straight to the ball (reach
   `D(tau)`, docs/model.md section 5), the sound inner model of the dynamic checker.
+- Repositions and close-ins (the moves made while the ball rests) go at most at the strategy's
+  creep speed; every other move at its top speed.
 - `close_in_targets(anchor, positions)`: where a rank-0 node walks: the anchor (kinematic) or
   the point `r/2` from it on each pursuer's line (dynamic; `kpdyn.dynamic.model.walk_points`).
 """
@@ -105,37 +107,42 @@ class KinematicMover:
 
 
 class DynamicMover:
-    """Double integrators bounded by `limits` (Euclidean norm, no jerk bound) at `pursuer_speed`."""
+    """Double integrators bounded by `limits` (Euclidean norm, no jerk bound) at `pursuer_speed`;
+    repositions and close-ins at most at `creep` (distance / time; None: full speed)."""
 
-    def __init__(self, game: Game, limits, radius: float):
+    def __init__(self, game: Game, limits, radius: float, creep: float | None = None):
         self.game, self.limits, self.radius = game, limits, radius
         self.speed, self.accel = game.pursuer_speed, limits.max_acceleration
-        self._one = Game(game.layout, 1, game.pursuer_speed, game.evader_speed, game.capture_radius,
-                         game.evader_waits)
+        self.creep = self.speed if creep is None else min(creep, self.speed)
+        self._games = {}  # one-pursuer games at each move speed, for plan_transition
         self._moves: dict = {}
         self.planned = 0  # Ruckig plans made (cache misses)
 
     # -- rest-to-rest moves, from Ruckig ---------------------------------------------------
-    def _phases(self, d: float) -> list[float]:
-        v, a = self.speed, self.accel
+    def _phases(self, d: float, v: float) -> list[float]:
+        a = self.accel
         if d <= v * v / a:
             h = math.sqrt(d / a)
             return [h, h]
         return [v / a, d / v - v / a, v / a]
 
-    def _move(self, p, q):
-        """Relative pieces `(start, duration, p0, v0, acc)` of a rest-to-rest move p -> q."""
-        key = (p.tobytes(), q.tobytes())
+    def _move(self, p, q, v):
+        """Relative pieces `(start, duration, p0, v0, acc)` of a rest-to-rest move p -> q at speed <= v."""
+        key = (p.tobytes(), q.tobytes(), v)
         hit = self._moves.get(key)
         if hit is not None:
             return hit
         from ..dynamic import plan_transition
 
-        tr = plan_transition(p[None, :], q[None, :], self._one, self.limits, samples=2)
+        game = self._games.get(v)
+        if game is None:
+            g = self.game
+            game = self._games[v] = Game(g.layout, 1, v, g.evader_speed, g.capture_radius, g.evader_waits)
+        tr = plan_transition(p[None, :], q[None, :], game, self.limits, samples=2)
         if not tr.success:
             raise KpdynError(f"plan_transition failed on a rest-to-rest move {p.tolist()} -> {q.tolist()}: {tr.message}")
         self.planned += 1
-        bounds = np.concatenate([[0.0], np.cumsum(self._phases(float(math.hypot(*(q - p)))))])
+        bounds = np.concatenate([[0.0], np.cumsum(self._phases(float(math.hypot(*(q - p))), v))])
         states = [tr.at_time(t) for t in bounds]
         pieces, scale = [], self.game.layout.scale
         for k in range(len(bounds) - 1):
@@ -161,11 +168,12 @@ class DynamicMover:
 
     def go(self, t0, positions, velocities, targets, kind, node, goal) -> Leg:
         w = np.zeros_like(positions) if velocities is None else velocities
+        v = self.creep if kind in (LegKind.REPOSITION, LegKind.CLOSE_IN) else self.speed
         tracks = []
         for p, wj, q in zip(positions, w, targets):
             pieces, start, stop = self._brake(t0, p, wj)
             if math.hypot(*(q - stop)) > 0.0:
-                rel, duration = self._move(np.array(stop, float), np.array(q, float))
+                rel, duration = self._move(np.array(stop, float), np.array(q, float), v)
                 pieces += [Piece(start + s, start + s + dt, p0, v0, acc) for s, dt, p0, v0, acc in rel]
                 start += duration
             tracks.append(tuple(pieces) + (hold(start, q),))

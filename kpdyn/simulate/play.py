@@ -8,6 +8,7 @@ import numpy as np
 
 from ..errors import InvalidInputError
 from ..game import Game
+from ..dynamic.limits import Limits
 from ..kinematic.strategy import Strategy
 from .engine import Action, Engine, RestPhase
 from .evaders import Evader, RestView
@@ -44,8 +45,6 @@ def _check(game, strategy, evader, start_anchor, start_positions, limits, max_pa
         if x.shape != (m, 2) or not np.isfinite(x).all():
             raise InvalidInputError(f"start_positions must be a finite ({m}, 2) array, got shape {x.shape}")
     if limits is not None:
-        from ..dynamic import Limits
-
         if not isinstance(limits, Limits):
             raise InvalidInputError(f"limits must be a kpdyn.dynamic.Limits or None, got {type(limits).__name__}")
         if limits.max_jerk is not None or limits.norm != "euclidean":
@@ -79,12 +78,17 @@ def simulate(game: Game, strategy: Strategy, evader: Evader, *, start_anchor: in
     to the evader. Capture means a pursuer within `r + tol * diameter` of the ball (first contact
     solved exactly on each piece of constant acceleration); interceptions aim at
     `r + tol * diameter / 2`. The strategy may be played in a game slower than the one it was
-    certified for: the pursuers then arrive late and some lanes are not held (see `engine`).
+    certified for: the pursuers then arrive late and some lanes are not held (see `engine`). The
+pursuers keep to `strategy.caps`: no faster (or, dynamic, no harder) than it says, repositions and
+close-ins at its creep speed.
     """
     _check(game, strategy, evader, start_anchor, start_positions, limits, max_passes, tol)
     slack = tol * game.layout.scale
     aim = game.capture_radius + 0.5 * slack
-    mover = KinematicMover(game, aim) if limits is None else DynamicMover(game, limits, aim)
+    # the pursuers hold themselves to the strategy's caps (docs/model.md section 3)
+    v, a, creep = strategy.caps.resolve(game.pursuer_speed, None if limits is None else limits.max_acceleration)
+    play = game.with_speed(v)
+    mover = KinematicMover(play, aim) if limits is None else DynamicMover(play, Limits(a), aim, creep)
     engine = Engine(game, strategy, mover, game.capture_radius + slack)
     rng = np.random.default_rng(seed)
     evader.reset(rng)

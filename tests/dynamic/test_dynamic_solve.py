@@ -115,14 +115,14 @@ def test_top_level_dispatch():
 def test_curve_is_monotone_and_carries_only_rechecked_strategies():
     from kpdyn.dynamic import critical_speed_curve
 
-    curve = critical_speed_curve(kpdyn.regular_polygon(4), 1, [1e4, 30.0, 60.0, 200.0], tol=0.005)
-    assert list(curve.accelerations) == [30.0, 60.0, 200.0, 1e4]
+    curve = critical_speed_curve(kpdyn.regular_polygon(4), 1, [1e4, 3.0, 200.0], tol=0.02, evader="angular")
+    assert list(curve.accelerations) == [3.0, 200.0, 1e4]
     assert np.all(curve.high[1:] <= curve.high[:-1])  # never increases with a (inf <= inf: none certified)
-    assert curve.high[0] > curve.high[-1] + 0.05  # at a = 30 the pursuers need a much higher speed
+    assert curve.high[0] > curve.high[-1] + 0.05  # at a = 3 the pursuers need a much higher speed
     for a, hi, b, carried in zip(curve.accelerations, curve.high, curve.brackets, curve.carried):
         assert hi <= b.high and (carried or hi == b.high)
     assert curve.kinematic_high <= curve.kinematic.high
-    assert curve.dimensionless[0] == pytest.approx(30.0 * math.sqrt(2))
+    assert curve.dimensionless[0] == pytest.approx(3.0 * math.sqrt(2))
     with pytest.raises(ValueError, match="accelerations"):
         critical_speed_curve(kpdyn.regular_polygon(4), 1, [])
 
