@@ -47,6 +47,11 @@ def main():
     strategy = kpdyn.solve(pent, tol=1e-3).strategy
     t, rep = timed(lambda: verify(pent, Limits(10.0), strategy), args.repeat)
     rows.append((f"verify pentagon m=2 ({len(strategy.nodes)} nodes)", t, f"ok={rep.ok}"))
+    for k in (0.5, 0.9):  # issue 10: under 10 s at a = 2, where dynamics matter
+        game = kpdyn.Game(kpdyn.regular_polygon(5), 2, k, capture_radius=0.05)
+        t, sol = timed(lambda: kpdyn.solve(game, limits=Limits(2.0)), 1 if args.quick else 3)
+        rows.append((f"solve pentagon m=2 r=0.05 a=2 k={k}", t, f"{sol.outcome.value}, "
+                     f"{sol.stats.get('synthesis nodes', 0)} synthesis nodes"))
     if not args.quick:
         t, b = timed(lambda: critical_speed(kpdyn.regular_polygon(5), 2, Limits(100.0), capture_radius=0.02,
                                             tol=1e-3), 1)

@@ -18,8 +18,8 @@ Hence (docs/model.md section 5):
   suffice), or in the exact region of a pursuer that brakes for `delay` and then starts from
   rest (`interception.lane_margin_from_rest`), which near the anchor is much larger: it holds
   the capture tube around the lane. That region is not convex, but its margin is 1-Lipschitz,
-  so samples of the walk `h = r/16` apart with margin at least `h + delta` hold it throughout
-  (`WALK_SPACING`). With `r = 0` only the first case remains: a pursuer that must brake cannot
+  so margins at the ends of each piece of the walk bound it on the piece; pieces are halved down
+  to `h = r/16` (`WALK_SPACING`) until the bound is at least `h/2 + delta`. With `r = 0` only the first case remains: a pursuer that must brake cannot
   reach the apex of a lane's region in time.
 """
 
@@ -34,7 +34,7 @@ from .interception import inner_lanes, lane_margin_from_rest
 from .limits import Limits
 from .profiles import rest_to_rest_distance
 
-__all__ = ["DynamicModel", "braking_delay", "walk_points", "walk_samples", "WALK_SPACING"]
+__all__ = ["DynamicModel", "braking_delay", "walk_points", "WALK_SPACING"]
 
 WALK_SPACING = 1.0 / 16  # samples of a close-in walk, in units of the capture radius
 
@@ -53,15 +53,6 @@ def walk_points(game: Game, anchor: int, x: np.ndarray) -> np.ndarray:
     half = 0.5 * game.capture_radius
     scale = np.where(dist > half, half / np.where(dist > 0, dist, 1.0), 1.0)
     return p + d * scale[:, None]
-
-
-def walk_samples(x: np.ndarray, q: np.ndarray, spacing: float) -> tuple[np.ndarray, np.ndarray]:
-    """Points at most `spacing` apart on each walk `x[j] -> q[j]`, ends included: `(P, 2)`, owner `(P,)`."""
-    lengths = np.hypot(*(q - x).T)
-    counts = np.maximum(np.ceil(lengths / spacing).astype(int), 1) + 1
-    owner = np.repeat(np.arange(len(x)), counts)
-    frac = np.concatenate([np.linspace(0.0, 1.0, c) for c in counts])
-    return x[owner] + (q - x)[owner] * frac[:, None], owner
 
 
 class DynamicModel:
@@ -97,22 +88,42 @@ class DynamicModel:
         ls = self._lanes[s]
         q = walk_points(self.game, s, x)
         held = (margins(ls, x) >= delta) & (margins(ls, q) >= delta)  # (m, L)
-        if held.any(axis=0).all():
-            return True
-        return bool((held | self._walk_holds(s, x, q, delta, ~held.any(axis=0))).any(axis=0).all())
+        out = {lane.target: lane for lane in self.game.layout.lanes_from(s)}
+        for li in np.flatnonzero(~held.any(axis=0)):  # lanes the convex regions do not hold
+            lane = out[int(ls.targets[li])]
+            if not any(self._walk_holds(lane, x[j], q[j], delta) for j in range(len(x))):
+                return False
+        return True
 
-    def _walk_holds(self, s: int, x: np.ndarray, q: np.ndarray, delta: float, lanes: np.ndarray) -> np.ndarray:
-        """`(m, L)`: pursuer `j` holds lane `l` (only those in `lanes`) on all of its walk `x[j] -> q[j]`,
-        by the exact region after braking, sampled (see module doc)."""
+    def _walk_holds(self, lane, start: np.ndarray, end: np.ndarray, delta: float) -> bool:
+        """Does the walk `start -> end` hold `lane` throughout, in the exact region after braking?
+
+        The margin is 1-Lipschitz, so on a piece of length `l` with end margins `m1, m2` it is at
+        least `(m1 + m2 - l) / 2`. Pieces are halved until that is `>= h/2 + delta` (`h` the
+        walk spacing); a point below it, or a piece shorter than `h` that is not proven, fails.
+        So a proven walk has margin `>= h/2 + delta` everywhere, which leaves the checker room.
+        """
         h = WALK_SPACING * self.game.capture_radius
-        points, owner = walk_samples(x, q, h)
-        ls = self._lanes[s]
-        held = np.zeros((len(x), len(ls)), dtype=bool)
-        out = self.game.layout.lanes_from(s)
-        for li in np.flatnonzero(lanes):
-            lane = next(lane for lane in out if lane.target == ls.targets[li])
-            mu = lane_margin_from_rest(self.game, self.limits, lane, points, delay=self.delay)
-            worst = np.full(len(x), np.inf)
-            np.minimum.at(worst, owner, mu)
-            held[:, li] = worst >= h + delta
-        return held
+        need = 0.5 * h + delta
+        length = float(np.hypot(*(end - start)))
+
+        def mu(t):
+            pts = start + (end - start) * t[:, None]
+            return lane_margin_from_rest(self.game, self.limits, lane, pts, delay=self.delay)
+
+        t = np.linspace(0.0, 1.0, max(int(np.ceil(length / (8 * h))), 1) + 1)
+        m = mu(t)
+        lo, hi, m_lo, m_hi = t[:-1], t[1:], m[:-1], m[1:]
+        while len(lo):
+            if min(m_lo.min(), m_hi.min()) < need:
+                return False
+            piece = (hi - lo) * length
+            open_ = 0.5 * (m_lo + m_hi - piece) < need
+            if np.any(open_ & (piece <= h)):
+                return False
+            lo, hi, m_lo, m_hi = lo[open_], hi[open_], m_lo[open_], m_hi[open_]
+            mid = 0.5 * (lo + hi)
+            m_mid = mu(mid) if len(mid) else mid
+            lo, hi = np.concatenate([lo, mid]), np.concatenate([mid, hi])
+            m_lo, m_hi = np.concatenate([m_lo, m_mid]), np.concatenate([m_mid, m_hi])
+        return True
