@@ -1,8 +1,9 @@
-"""The work of a study: cells, batches, and evaluating a batch (pure computation, no I/O).
+"""The work of a study: cells, batches, and evaluating a batch.
 
 A *verdict cell* `(layout, pursuers, speed, acceleration)` indices holds one `solve`; a
 *bracket cell* `(layout, pursuers, acceleration)` holds one `critical_speed`. Records are plain
-dicts so that they pickle cheaply and serialise to JSON.
+dicts so that they pickle cheaply and serialise to JSON. The only I/O is the certificate file of
+a verdict cell, written by the worker when `evaluate_batch` is given a folder for them.
 """
 
 from __future__ import annotations
@@ -12,7 +13,7 @@ import time
 
 from .spec import Study
 
-__all__ = ["cells", "batches", "evaluate_batch", "OUTCOME_CODES"]
+__all__ = ["cells", "batches", "cell_game", "evaluate_batch", "OUTCOME_CODES"]
 
 OUTCOME_CODES = {"evader": 0, "undecided": 1, "pursuers": 2}
 
@@ -42,20 +43,34 @@ def _limits(a: float):
     return Limits(a)
 
 
-def _verdict(study: Study, key) -> dict:
+def cell_game(study: Study, key):
+    """The `(Game, limits)` of verdict cell `key` (limits None for the kinematic row)."""
     from ..game import Game
-    from ..verdicts import solve
 
     _, l, m, s, a = key
     game = Game(study.layouts[l], study.pursuers[m], study.speeds[s] * study.evader_speed, study.evader_speed,
                 study.capture_radius)
+    return game, _limits(study.accelerations[a])
+
+
+def _verdict(study: Study, key, certificates) -> dict:
+    from ..verdicts import solve
+
+    game, limits = cell_game(study, key)
     t = time.perf_counter()
-    sol = solve(game, limits=_limits(study.accelerations[a]))
-    return {"key": list(key), "outcome": sol.outcome, "seconds": time.perf_counter() - t,
-            "message": sol.message[:200]}
+    sol = solve(game, limits=limits)
+    record = {"key": list(key), "outcome": sol.outcome, "seconds": time.perf_counter() - t,
+              "message": sol.message[:200]}
+    if certificates is not None:
+        from .certificates import write
+
+        name = write(certificates, key, sol)
+        if name is not None:
+            record["certificate"] = name
+    return record
 
 
-def _bracket(study: Study, key) -> dict:
+def _bracket(study: Study, key, certificates=None) -> dict:
     from ..verdicts import critical_speed
 
     _, l, m, a = key
@@ -66,6 +81,7 @@ def _bracket(study: Study, key) -> dict:
             "probes": len(b.probes)}
 
 
-def evaluate_batch(study: Study, batch) -> list[dict]:
-    """Records of every cell of `batch`, in order."""
-    return [(_verdict if key[0] == "verdict" else _bracket)(study, tuple(key)) for key in batch]
+def evaluate_batch(study: Study, batch, certificates=None) -> list[dict]:
+    """Records of every cell of `batch`, in order. `certificates`: an existing folder (absolute
+    path) to save each verdict cell's certificate in, named by the record's `"certificate"`."""
+    return [(_verdict if key[0] == "verdict" else _bracket)(study, tuple(key), certificates) for key in batch]

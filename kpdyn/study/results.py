@@ -77,7 +77,8 @@ class Journal:
 
 
 def to_dataset(study: Study, records: dict):
-    """An `xarray.Dataset` of the records (cells without a record are marked not computed)."""
+    """An `xarray.Dataset` of the records (cells without a record are marked not computed);
+    pass the records of `kpdyn.study.monotone.close` for a map with the closure."""
     import xarray as xr
 
     from .. import __version__
@@ -86,6 +87,7 @@ def to_dataset(study: Study, records: dict):
     outcome = np.full((nl, nm, ns, na), -1, dtype=np.int8)
     seconds = np.full((nl, nm, ns, na), np.nan)
     message = np.full((nl, nm, ns, na), "", dtype=object)
+    carried = np.zeros((nl, nm, ns, na), dtype=bool)
     low, high = np.full((nl, nm, na), np.nan), np.full((nl, nm, na), np.nan)
     b_seconds, probes = np.full((nl, nm, na), np.nan), np.full((nl, nm, na), -1, dtype=np.int32)
     for key, r in records.items():
@@ -93,6 +95,7 @@ def to_dataset(study: Study, records: dict):
             _, l, m, s, a = key
             outcome[l, m, s, a] = OUTCOME_CODES[r["outcome"]]
             seconds[l, m, s, a], message[l, m, s, a] = r["seconds"], r["message"]
+            carried[l, m, s, a] = "carried_from" in r
         else:
             _, l, m, a = key
             low[l, m, a], high[l, m, a] = r["low"], r["high"]
@@ -115,6 +118,8 @@ def to_dataset(study: Study, records: dict):
                                          "flag_meanings": "not_computed " + " ".join(k for k, _ in codes)}),
             "solve_seconds": (dims4, seconds, {"units": "s"}),
             "message": (dims4, message.astype(str)),
+            "carried": (dims4, carried, {"long_name": "verdict carried from a monotone neighbour and re-checked in "
+                                                      "this cell (the message names the source)"}),
             "k_low": (dims3, low, {"long_name": "critical speed ratio bracket, evader wins below"}),
             "k_high": (dims3, high, {"long_name": "critical speed ratio bracket, pursuers win from every start"}),
             "bracket_seconds": (dims3, b_seconds, {"units": "s"}),

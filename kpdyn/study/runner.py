@@ -8,6 +8,8 @@ import time
 
 from ..errors import KpdynError
 from .cells import batches, cells, evaluate_batch
+from .certificates import prepare
+from .monotone import close
 from .results import Journal, journal_path, to_dataset, write_dataset
 from .spec import Study, StudyError
 
@@ -68,26 +70,26 @@ def _local_pool(workers: int):
                                initializer=_watch_parent, initargs=(os.getpid(),))
 
 
-def _run_local(study, todo, workers, on_done):
+def _run_local(study, todo, folder, workers, on_done):
     from concurrent.futures import FIRST_COMPLETED, wait
 
     if workers == 1:
         for batch in todo:
-            on_done(evaluate_batch(study, batch))
+            on_done(evaluate_batch(study, batch, folder))
         return
     with _local_pool(workers) as pool:
-        pending = {pool.submit(evaluate_batch, study, batch) for batch in todo}
+        pending = {pool.submit(evaluate_batch, study, batch, folder) for batch in todo}
         while pending:
             finished, pending = wait(pending, return_when=FIRST_COMPLETED)
             for future in finished:
                 on_done(future.result())
 
 
-def _run_dask(study, todo, client, on_done):
+def _run_dask(study, todo, folder, client, on_done):
     from distributed import as_completed
 
     shared = client.scatter(study, broadcast=True)
-    futures = [client.submit(evaluate_batch, shared, batch, pure=False) for batch in todo]
+    futures = [client.submit(evaluate_batch, shared, batch, folder, pure=False) for batch in todo]
     for future in as_completed(futures):
         on_done(future.result())
         future.release()
@@ -145,7 +147,9 @@ def run(study: Study, client=None, *, workers: int | None = None, resume: bool =
 
     `client`: a `distributed.Client` or a scheduler address (default: a local process pool of
     `workers` processes, default the machine's cores). A journal next to the output records each
-    finished batch; `resume=True` continues it, `overwrite=True` starts again.
+    finished batch; `resume=True` continues it, `overwrite=True` starts again. Each verdict cell's
+    certificate is saved in `<output stem>.certificates/`; once every record is in, the monotone
+    closure (`kpdyn.study.monotone.close`) carries wins to the undecided cells they re-check in.
     """
     if not isinstance(study, Study):
         raise StudyError(f"study must be a kpdyn.study.Study (see kpdyn.study.load), got {type(study).__name__}")
@@ -170,6 +174,7 @@ def run(study: Study, client=None, *, workers: int | None = None, resume: bool =
     try:
         if created:
             _start(journal, study)
+        folder = prepare(study, fresh=created)  # the workers write the cell certificates there
         keys = [k for k in cells(study) if k not in done]
         todo = sorted(batches(study, keys), key=lambda b: b[0][0] != "bracket")  # long brackets first
         bar = Progress(len(done) + len(keys), stream=stream, enabled=progress, done=len(done))
@@ -182,9 +187,9 @@ def run(study: Study, client=None, *, workers: int | None = None, resume: bool =
 
         if todo:
             if client is not None:
-                _run_dask(study, todo, client, on_done)
+                _run_dask(study, todo, folder, client, on_done)
             else:
-                _run_local(study, todo, workers or os.cpu_count() or 1, on_done)
+                _run_local(study, todo, folder, workers or os.cpu_count() or 1, on_done)
         bar.update(0)
     except BaseException:
         if created and not done and journal.path.exists():
@@ -193,7 +198,11 @@ def run(study: Study, client=None, *, workers: int | None = None, resume: bool =
     finally:
         if own and client is not None:
             client.close()
-    ds = to_dataset(study, done)
+    closure = close(study, done)  # undecided cells above a win (below an evader win), re-checked there
+    for name in closure.unreadable:
+        out.write(f"{study.name}: warning: cannot read the cell certificate {str(study.output.parent / name)!r}; "
+                  f"that cell is not carried to others\n")
+    ds = to_dataset(study, closure.records)
     try:
         write_dataset(ds, study.output)
     except OSError as exc:
