@@ -36,6 +36,13 @@ def _parser() -> argparse.ArgumentParser:
     accel = _Parser(add_help=False)
     accel.add_argument("--max-acceleration", type=float, default=None,
                        help="acceleration bound of the pursuers (distance/time^2); omit for the kinematic game")
+    accel.add_argument("--creep", type=float, default=None,
+                       help="dynamic game: braking time from the creep speed of repositions and close-ins, as a "
+                            "fraction of the shortest pass time (default 0.001)")
+    accel.add_argument("--position-error", type=float, default=None,
+                       help="dynamic game: certify against pursuers up to this far off their plan (distance)")
+    accel.add_argument("--reaction-delay", type=float, default=None,
+                       help="dynamic game: certify against pursuers that answer a pass this late (time)")
     evader = _Parser(add_help=False)
     evader.add_argument("--evader", choices=["auto", "angular", "grid", "none"], default="auto",
                         help="evader certificates: auto (angular, then the grid safe set for m = 1, or m = 2 "
@@ -141,7 +148,14 @@ def _accelerations(text: str) -> list[float]:
 # the API names fields (`pursuer_speed`); where the CLI is the caller, the message names the flag
 _FLAGS = {"layout": "--layout", "pursuers": "--pursuers", "pursuer_speed": "--speed", "evader_speed": "--evader-speed",
           "capture_radius": "--capture-radius", "max_acceleration": "--max-acceleration",
-          "max_jerk": "--max-jerk", "tol": "--tol", "scan": "--scan", "h": "--cell-size"}
+          "max_jerk": "--max-jerk", "tol": "--tol", "scan": "--scan", "h": "--cell-size", "creep": "--creep",
+          "position_error": "--position-error", "reaction_delay": "--reaction-delay"}
+
+
+def _dynamic_options(args) -> dict:
+    """The dynamic-only flags that were given (the API refuses them without --max-acceleration)."""
+    names = ("creep", "position_error", "reaction_delay")
+    return {name: getattr(args, name) for name in names if getattr(args, name, None) is not None}
 
 
 def _message(command: str, exc: Exception) -> str:
@@ -167,7 +181,8 @@ def main(argv=None) -> int:
             from .verdicts import solve
 
             game = Game(layout, args.pursuers, args.speed, args.evader_speed, args.capture_radius, not args.no_wait)
-            sol = solve(game, limits=limits, method=args.method, evader=args.evader, h=args.cell_size, progress=True)
+            sol = solve(game, limits=limits, method=args.method, evader=args.evader, h=args.cell_size, progress=True,
+                        **_dynamic_options(args))
             print(sol.summary())
             if args.save is not None:
                 from .persistence import save
@@ -206,7 +221,8 @@ def main(argv=None) -> int:
             return 0
         from .verdicts import critical_speed
 
-        b = critical_speed(layout, args.pursuers, limits=limits, progress=True, scan=args.scan, **options)
+        b = critical_speed(layout, args.pursuers, limits=limits, progress=True, scan=args.scan, **options,
+                           **_dynamic_options(args))
         print(f"critical speed ratio k* in [{b.low:.6f}, {b.high:.6f}]")
         print(b.message)
         print(f"time: {time.perf_counter() - start:.2f} s, {len(b.probes)} solves")

@@ -29,7 +29,7 @@ from .errors import CertificateFileError, InvalidInputError
 from .game import Game
 from .kinematic.checker import CheckReport
 from .kinematic.solve import METHODS, OUTCOMES, Solution
-from .kinematic.strategy import Caps, Strategy, StrategyNode
+from .kinematic.strategy import Caps, Strategy, StrategyNode, Tolerances
 from .layout import Layout
 from .validation import positive, pursuer_points
 
@@ -99,7 +99,9 @@ def _strategy_dict(strategy: Strategy | None) -> dict | None:
               "responses": {str(t): int(z) for t, z in sorted(nd.responses.items())}} for nd in strategy.nodes]
     caps = strategy.caps
     return {"nodes": nodes, "hub": None if strategy.hub is None else np.asarray(strategy.hub, float).tolist(),
-            "caps": {"speed": caps.speed, "acceleration": caps.acceleration, "creep": caps.creep}}
+            "caps": {"speed": caps.speed, "acceleration": caps.acceleration, "creep": caps.creep},
+            "tolerates": {"position_error": strategy.tolerates.position_error,
+                          "reaction_delay": strategy.tolerates.reaction_delay}}
 
 
 def _certificate_dict(certificate) -> dict | None:
@@ -161,7 +163,7 @@ def _with_cruise(strategy: Strategy, cruise_speed: float | None) -> Strategy:
     """`strategy` with `cruise_speed` as its speed cap, if it has none (files before caps existed)."""
     if cruise_speed is None or strategy.caps.speed is not None:
         return strategy
-    return Strategy(strategy.nodes, strategy.hub, replace(strategy.caps, speed=cruise_speed))
+    return replace(strategy, caps=replace(strategy.caps, speed=cruise_speed))
 
 
 def _layout(value, depth: int) -> str:
@@ -263,7 +265,14 @@ def _strategy(data, game: Game) -> Strategy | None:
     nodes = tuple(_at(f"nodes[{i}]", _node, nd, game) for i, nd in enumerate(field(data, "nodes", "a list")))
     hub = None if field(data, "hub", "a list", null=True) is None else _points(data, "hub", game.pursuers)
     caps = _at("caps", _caps, field(data, "caps", "an object")) if "caps" in data else Caps()
-    return Strategy(nodes, hub, caps)
+    tolerates = _at("tolerates", _tolerates, field(data, "tolerates", "an object")) if "tolerates" in data \
+        else Tolerances()
+    return Strategy(nodes, hub, caps, tolerates)
+
+
+def _tolerates(data) -> Tolerances:
+    return Tolerances(*(field(data, key, "a number") if key in data else 0.0
+                        for key in ("position_error", "reaction_delay")))
 
 
 def _caps(data) -> Caps:

@@ -79,7 +79,9 @@ def _strategy_checks(game: Game, limits, strategy, claim_hub: bool) -> list[Chec
                     and caps.speed != game.pursuer_speed else "")
                  + (f", acceleration {caps.acceleration:g}" if caps.acceleration is not None
                     and caps.acceleration != limits.max_acceleration else "")
-                 + (f", creep {caps.creep:.4g}" if caps.creep is not None else ""))
+                 + (f", creep {caps.creep:.4g}" if caps.creep is not None else "")
+                 + (f"; tolerating a position error {strategy.tolerates.position_error:g} and a reaction delay "
+                    f"{strategy.tolerates.reaction_delay:g}" if strategy.tolerates.any else ""))
     detail = f"{report.nodes_checked} nodes, {report.edges_checked} edges ({where})"
     if not report.ok:
         more = f" (+{len(report.violations) - 1} more)" if len(report.violations) > 1 else ""

@@ -22,7 +22,8 @@ def _dynamic_only(limits, **options):
 
 
 def solve(game: Game, *, limits=None, method: str = "general", tol: float = 1e-9, max_rounds: int = 16,
-          evader: str = "auto", h: float | None = None, progress=None, cruise_ladder=_UNSET, creep=_UNSET):
+          evader: str = "auto", h: float | None = None, progress=None, cruise_ladder=_UNSET, creep=_UNSET,
+          position_error=_UNSET, reaction_delay=_UNSET):
     """Certified verdict for `game`, a `kpdyn.Solution`; with `limits` (a `kpdyn.Limits`) for
     acceleration-bounded pursuers (`kpdyn.dynamic.solve`), else the kinematic game
     (`kpdyn.kinematic.solve`, which documents every option).
@@ -33,12 +34,14 @@ def solve(game: Game, *, limits=None, method: str = "general", tol: float = 1e-9
     stderr for a long run) or `progress(phase, seconds)`; `cruise_ladder` (dynamic game only):
     fractions of the pursuer speed to try when full speed is not certified; `creep` (dynamic game
     only): braking time from the creep speed of repositions and close-ins, as a fraction of the
-    shortest pass time (None: they go at full speed).
+    shortest pass time (None: they go at full speed); `position_error` (distance) and
+    `reaction_delay` (time), dynamic game only: execution errors the strategy must tolerate.
 
     Refused up front (`InvalidInputError`): more than `n(n-1)` pursuers for `n` anchors, and a
     pursuer-strategy search beyond `n = 64` anchors (`n = 32` with two or more pursuers).
     """
-    ladder = _dynamic_only(limits, cruise_ladder=cruise_ladder, creep=creep)
+    ladder = _dynamic_only(limits, cruise_ladder=cruise_ladder, creep=creep, position_error=position_error,
+                           reaction_delay=reaction_delay)
     options = dict(method=method, tol=tol, max_rounds=max_rounds, evader=evader, h=h, progress=progress)
     if limits is None:
         from .kinematic.solve import solve as kinematic
@@ -52,7 +55,8 @@ def solve(game: Game, *, limits=None, method: str = "general", tol: float = 1e-9
 def critical_speed(layout: Layout, pursuers: int, *, limits=None, tol: float = 1e-3, evader_speed: float = 1.0,
                    capture_radius: float = 0.0, method: str = "general", k_max: float = 2.0, scan: int = 4,
                    progress=None, evader: str = "auto", h: float | None = None, max_rounds: int = 16,
-                   cruise_ladder=_UNSET, solver=None, evader_waits: bool = True, creep=_UNSET):
+                   cruise_ladder=_UNSET, solver=None, evader_waits: bool = True, creep=_UNSET,
+                   position_error=_UNSET, reaction_delay=_UNSET):
     """Certified bracket `kpdyn.SpeedBracket` of the critical speed ratio k* of `layout` with
     `pursuers` pursuers; with `limits` for the dynamic game (`kpdyn.dynamic.critical_speed`), else
     the kinematic one (`kpdyn.kinematic.critical_speed`, which documents the search).
@@ -60,12 +64,14 @@ def critical_speed(layout: Layout, pursuers: int, *, limits=None, tol: float = 1
     `tol`: bracket resolution in (0, 1); `evader_speed`, `capture_radius`: as in `kpdyn.Game`;
     `method`, `evader`, `h`, `max_rounds`: as in `solve`; `k_max`: highest speed ratio probed;
     `scan`: probes below the bisected bracket; `progress`: None, True (lines on stderr for a long
-    run) or `progress(k, solution)` after each probe; `cruise_ladder`, `creep`: dynamic game only;
+    run) or `progress(k, solution)` after each probe; `cruise_ladder`, `creep`, `position_error`,
+    `reaction_delay`: dynamic game only (see `solve`);
     `solver` (kinematic game only): another decider of each probe, `solver(game, method=...,
     evader="none", max_rounds=...)` returning an object with an `outcome`; `evader_waits=False`:
     the evader must pass at once on every arrival (see `kpdyn.Game`).
     """
-    ladder = _dynamic_only(limits, cruise_ladder=cruise_ladder, creep=creep)
+    ladder = _dynamic_only(limits, cruise_ladder=cruise_ladder, creep=creep, position_error=position_error,
+                           reaction_delay=reaction_delay)
     if solver is not None:
         if limits is not None:
             raise InvalidInputError("solver applies to the kinematic game only (the dynamic one decides its probes "

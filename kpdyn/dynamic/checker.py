@@ -20,7 +20,7 @@ import numpy as np
 
 from ..game import Game
 from ..kinematic.checker import CheckReport, check_nodes
-from ..kinematic.strategy import Caps
+from ..kinematic.strategy import Caps, Tolerances
 from .limits import Limits
 
 __all__ = ["check_strategy", "inside_inner", "move_time", "margin_lower_bounds", "walk_holds"]
@@ -138,9 +138,14 @@ def check_strategy(game: Game, limits: Limits, strategy, *, tol: float = 1e-12) 
     """Re-verify every node and edge of `strategy` for pursuers bounded by `limits`, at the
     strategy's caps (speed, acceleration, and the creep speed of repositions and close-ins).
 
-    `tol` (relative to the layout diameter) is the slack a blocking pursuer must have.
+    `tol` (relative to the layout diameter) is the slack a blocking pursuer must have. The
+    strategy's `tolerates` are checked too: a position error `eps` is added to every blocking
+    slack and every response distance and taken off the capture radius, a reaction delay is added
+    to every braking delay.
     """
     caps = getattr(strategy, "caps", None) or Caps()
+    tolerates = getattr(strategy, "tolerates", None) or Tolerances()
+    eps, react = tolerates.position_error, tolerates.reaction_delay
     problem = caps.violation(game.pursuer_speed, limits.max_acceleration)
     if problem:
         return CheckReport(False, (problem,), 0, 0)
@@ -149,14 +154,14 @@ def check_strategy(game: Game, limits: Limits, strategy, *, tol: float = 1e-12) 
     p, m = game.layout.anchors, game.pursuers
     r = game.capture_radius
 
-    def inside(s, t, point, delay, slack):
-        return inside_inner(game, limits, s, t, point, delay, slack)
+    def inside(s, t, point, delay, slack):  # with the tolerances
+        return inside_inner(game, limits, s, t, point, delay + react, slack + eps)
 
     def closes_in(s, x, slack):
-        if any(math.dist(x[j], p[s]) <= r for j in range(m)):
+        if any(math.dist(x[j], p[s]) <= r - eps for j in range(m)):
             return []
-        if r <= 0:
-            return ["closes in, but with capture radius 0 no pursuer is at the anchor"]
+        if r <= 2 * eps:
+            return [f"closes in, but the capture radius {r:g} is not above twice the position error {eps:g}"]
         problems = []
         walks = []
         for j in range(m):
@@ -166,7 +171,7 @@ def check_strategy(game: Game, limits: Limits, strategy, *, tol: float = 1e-12) 
             # the convex inner region (both ends suffice), else the exact region, sampled
             if not any(inside(s, t, x[j], delay, slack) and inside(s, t, q, delay, slack)
                        for j, (q, delay) in enumerate(walks)) and \
-                    not any(walk_holds(game, limits, s, t, x[j], q, delay, slack, r / 32)
+                    not any(walk_holds(game, limits, s, t, x[j], q, delay + react, slack + eps, r / 32)
                             for j, (q, delay) in enumerate(walks)):
                 problems.append(f"closes in but lane {s}->{t} is not held on the walk in")
         return problems
@@ -177,8 +182,8 @@ def check_strategy(game: Game, limits: Limits, strategy, *, tol: float = 1e-12) 
 
     def response(s, t, x, y, z):
         T = game.pass_time(s, t)
-        worst = max(_peak_brake(math.dist(x[j], y[j]), u, a)
-                    + move_time(max(math.dist(x[j], z[j]), math.dist(y[j], z[j])), v, a) for j in range(m))
+        worst = max(_peak_brake(math.dist(x[j], y[j]), u, a) + react
+                    + move_time(max(math.dist(x[j], z[j]), math.dist(y[j], z[j])) + eps, v, a) for j in range(m))
         return f"needs {worst:.9g} > pass time {T:.9g}" if worst > T else None
 
     return check_nodes(game, strategy, closes_in=closes_in, held=held, response=response, tol=tol)

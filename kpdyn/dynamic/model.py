@@ -28,8 +28,8 @@ from __future__ import annotations
 import numpy as np
 
 from ..game import Game
-from ..kinematic.regions import margins
-from ..kinematic.strategy import Caps
+from ..kinematic.regions import LaneSet, margins
+from ..kinematic.strategy import Caps, Tolerances
 from .interception import inner_lanes, lane_margin_from_rest
 from .limits import Limits
 from .profiles import rest_to_rest_distance
@@ -55,24 +55,39 @@ def walk_points(game: Game, anchor: int, x: np.ndarray) -> np.ndarray:
     return p + d * scale[:, None]
 
 
+def _shrunk(ls: LaneSet, by: float) -> LaneSet:
+    """`ls` with every margin lowered by `by` (distance units): radii shrink, the shapes stay."""
+    if by == 0:
+        return ls
+    return LaneSet(ls.sources, ls.targets, ls.starts, ls.ends, ls.directions, ls.lengths, ls.speed_ratio,
+                   np.asarray(ls.capture_radius, float) - by)
+
+
 class DynamicModel:
     """`lanes`, `reach` and `closes_in` of the synthesis for double integrators (see module doc).
 
     `creep`: the speed cap of repositions and close-ins (distance / time; None: full speed);
     `caps` records it, with the game's speed and the acceleration, on the strategy.
+    `tolerates` (a `Tolerances`): a reaction delay adds to every braking delay, a position error
+    is taken off every margin and every reach, and off the capture radius of a close-in.
     """
 
-    def __init__(self, game: Game, limits: Limits, creep: float | None = None):
-        self.game, self.limits = game, limits
-        self.delay = braking_delay(game, limits, creep)
+    def __init__(self, game: Game, limits: Limits, creep: float | None = None,
+                 tolerates: Tolerances = Tolerances()):
+        self.game, self.limits, self.tolerates = game, limits, tolerates
+        eps = tolerates.position_error
+        self.delay = braking_delay(game, limits, creep) + tolerates.reaction_delay
         self.caps = Caps(game.pursuer_speed, limits.max_acceleration,
                          None if creep is None else min(creep, game.pursuer_speed))
         layout = game.layout
-        self._lanes = [inner_lanes(game, limits, layout.lanes_from(s), delay=self.delay) for s in range(layout.n)]
+        self._lanes = [_shrunk(inner_lanes(game, limits, layout.lanes_from(s), delay=self.delay), eps)
+                       for s in range(layout.n)]
+        self.all_lanes = _shrunk(inner_lanes(game, limits, delay=self.delay), eps)
         self._reach = []
         for ls in self._lanes:
             T = np.hypot(*(layout.anchors[ls.targets] - layout.anchors[ls.sources]).T) / game.evader_speed
-            self._reach.append(rest_to_rest_distance(np.maximum(T - self.delay, 0.0), game.pursuer_speed, limits))
+            self._reach.append(rest_to_rest_distance(np.maximum(T - self.delay, 0.0), game.pursuer_speed, limits)
+                               - eps)
 
     def lanes(self, s: int):
         return self._lanes[s]
@@ -81,9 +96,10 @@ class DynamicModel:
         return self._reach[s]
 
     def closes_in(self, s: int, x: np.ndarray, delta: float) -> bool:
-        if np.min(np.hypot(*(x - self.game.layout.anchors[s]).T)) <= self.game.capture_radius:
+        eps = self.tolerates.position_error
+        if np.min(np.hypot(*(x - self.game.layout.anchors[s]).T)) <= self.game.capture_radius - eps:
             return True
-        if self.game.capture_radius <= 0:
+        if self.game.capture_radius <= 2 * eps:  # the walk ends r/2 from the anchor: r/2 + eps < r
             return False
         ls = self._lanes[s]
         q = walk_points(self.game, s, x)
@@ -91,7 +107,7 @@ class DynamicModel:
         out = {lane.target: lane for lane in self.game.layout.lanes_from(s)}
         for li in np.flatnonzero(~held.any(axis=0)):  # lanes the convex regions do not hold
             lane = out[int(ls.targets[li])]
-            if not any(self._walk_holds(lane, x[j], q[j], delta) for j in range(len(x))):
+            if not any(self._walk_holds(lane, x[j], q[j], delta + eps) for j in range(len(x))):
                 return False
         return True
 

@@ -20,11 +20,11 @@ from ..kinematic.evader_verdict import angular_certificate, evader_low, grid_cer
 from ..kinematic.evader_verdict import grid_speed_bound
 from .evader import dynamic_grid_certificate, uses_dynamic_grid
 from ..kinematic.solve import Solution, check_options, solve_with
+from ..kinematic.strategy import Tolerances
 from ..layout import Layout
 from ..progress import reporter, sweeps
 from ..validation import number
 from .checker import check_strategy
-from .interception import inner_lanes
 from .limits import Limits
 from .model import DynamicModel
 
@@ -64,10 +64,10 @@ def _creep(creep) -> float | None:
 
 
 def _solve_at(game: Game, limits: Limits, method: str, tol: float, max_rounds: int, evader: str, h,
-              progress=None, creep: float | None = CREEP) -> Solution:
+              progress=None, creep: float | None = CREEP, tolerates: Tolerances = Tolerances()) -> Solution:
     t0 = time.perf_counter()
-    model = DynamicModel(game, limits, creep_speed(game, limits, creep))
-    lanes = inner_lanes(game, limits, delay=model.delay)
+    model = DynamicModel(game, limits, creep_speed(game, limits, creep), tolerates)
+    lanes = model.all_lanes
     seconds = time.perf_counter() - t0
     if progress is not None:
         progress("inner regions", seconds)
@@ -95,7 +95,7 @@ def _rung_timings(timings, fraction, sol):
 
 def solve(game: Game, limits: Limits, *, method: str = "general", tol: float = 1e-9, max_rounds: int = 16,
           cruise_ladder=CRUISE_LADDER, evader: str = "auto", h: float | None = None, progress=None,
-          creep: float | None = CREEP) -> Solution:
+          creep: float | None = CREEP, position_error: float = 0.0, reaction_delay: float = 0.0) -> Solution:
     """Decide `game` for pursuers bounded by `limits` (see `kpdyn.kinematic.solve` for the options).
 
     Needs `game.capture_radius > 0` to certify a pursuer win (see `model`); with `r = 0` the
@@ -116,6 +116,12 @@ def solve(game: Game, limits: Limits, *, method: str = "general", tol: float = 1
     acceleration and the creep speed are recorded in `solution.strategy.caps`, so
     `check_strategy(solution.game, limits, solution.strategy)` checks the result as played.
 
+    `position_error` (distance) and `reaction_delay` (time) make the strategy robust
+    (`kpdyn.kinematic.strategy.Tolerances`, recorded in `solution.strategy.tolerates` and checked):
+    every blocking margin exceeds the error, and every answer to a pass starts that much later
+    and has that much distance to spare. `kpdyn.dynamic.achieved_tolerances` measures what a
+    strategy tolerates.
+
     `progress` as in `kpdyn.kinematic.solve`; `solution.timings` holds every phase, those of a
     slower cruise rung prefixed `cruise 0.9: `.
     """
@@ -124,6 +130,7 @@ def solve(game: Game, limits: Limits, *, method: str = "general", tol: float = 1
     limits = _limits(limits)
     ladder = _ladder(cruise_ladder)
     creep = _creep(creep)
+    tolerates = Tolerances(position_error, reaction_delay)
     check_options(game, method=method, tol=tol, max_rounds=max_rounds, evader=evader, h=h)
     report = reporter(progress)
     timings = {}
@@ -146,7 +153,7 @@ def solve(game: Game, limits: Limits, *, method: str = "general", tol: float = 1
     for fraction in ladder:
         cruise = game.with_speed(game.pursuer_speed * fraction)
         sol = _solve_at(cruise, limits, method, tol, max_rounds, evader if fraction == 1.0 else "none", h, report,
-                        creep)
+                        creep, tolerates)
         _rung_timings(timings, fraction, sol)
         first = first or sol
         if sol.outcome == "evader" or (sol.outcome == "pursuers" and fraction == 1.0):
@@ -179,11 +186,13 @@ def critical_speed(layout: Layout, pursuers: int, limits: Limits, *, tol: float 
                    capture_radius: float = 0.0, method: str = "general", k_max: float = 2.0, scan: int = 4,
                    progress=None, evader: str = "auto", h: float | None = None, max_rounds: int = 16,
                    cruise_ladder=CRUISE_LADDER, known_low=None, evader_waits: bool = True,
-                   creep: float | None = CREEP) -> SpeedBracket:
+                   creep: float | None = CREEP, position_error: float = 0.0,
+                   reaction_delay: float = 0.0) -> SpeedBracket:
     """Bracket the critical speed ratio with pursuers bounded by `limits`.
 
     Options as `kpdyn.kinematic.critical_speed` (`tol`, `capture_radius`, `method`, `progress`,
-    `evader`, `h`, `known_low`...), plus `cruise_ladder` and `creep` (see `solve`).
+    `evader`, `h`, `known_low`...), plus `cruise_ladder`, `creep`, `position_error` and
+    `reaction_delay` (see `solve`).
     The acceleration bound is in distance / time^2, the same units as the layout and speeds.
 
     `low` is the kinematic evader bound (valid here: bounded acceleration only weakens the
@@ -193,6 +202,7 @@ def critical_speed(layout: Layout, pursuers: int, limits: Limits, *, tol: float 
     limits = _limits(limits)
     ladder = _ladder(cruise_ladder)
     creep = _creep(creep)
+    Tolerances(position_error, reaction_delay)  # validated before any work
     options = dict(tol=tol, evader_speed=evader_speed, capture_radius=capture_radius, method=method, k_max=k_max,
                    scan=scan, progress=progress, evader=evader, h=h, max_rounds=max_rounds, evader_waits=evader_waits)
     tol, k_max = _check_bracket_options(layout, pursuers, options)
@@ -214,6 +224,7 @@ def critical_speed(layout: Layout, pursuers: int, limits: Limits, *, tol: float 
             known = (k, dyn_cert)
 
     def solver(game, **opts):  # the cruise ladder keeps the probes closer to monotone in k
-        return solve(game, limits, cruise_ladder=ladder, creep=creep, **opts)
+        return solve(game, limits, cruise_ladder=ladder, creep=creep, position_error=position_error,
+                     reaction_delay=reaction_delay, **opts)
 
     return _kinematic_critical_speed(layout, pursuers, solver=solver, known_low=known, **options)

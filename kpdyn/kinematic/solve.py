@@ -17,7 +17,7 @@ from .evader import EvaderCertificate
 from .evader_verdict import angular_certificate, check_evader_method, grid_certificate
 from .formations import GroupCache
 from .paper import paper_catalog
-from .strategy import Caps, Strategy, export_strategy
+from .strategy import Caps, Strategy, Tolerances, export_strategy
 from .synthesis import synthesise
 from .transitions import bottleneck_kernel, distance_matrix, greedy_bottleneck
 
@@ -265,13 +265,15 @@ def _pursuer_side(game, method, tol, max_rounds, lanes, model, checker, limits, 
     # the pursuers cap themselves at this game's speed (and the model's acceleration and creep), so
     # the strategy also wins in every faster or more agile game (docs/model.md section 3)
     caps = getattr(model, "caps", None) or Caps(game.pursuer_speed)
+    tolerates = getattr(model, "tolerates", None) or Tolerances()
     with timings("hub"):
         if syn.hub is not None:
             hub, roots = _hub_roots(syn, syn.hub)
-            strategy = export_strategy(syn, roots, hub, caps)
+            strategy = export_strategy(syn, roots, hub, caps, tolerates)
             message = f"pursuers win from every start: hub '{labels[syn.hub]}' is a node at every anchor"
         else:
-            strategy = export_strategy(syn, [(i, range(game.pursuers)) for i in range(len(syn.nodes))], caps=caps)
+            strategy = export_strategy(syn, [(i, range(game.pursuers)) for i in range(len(syn.nodes))], caps=caps,
+                                       tolerates=tolerates)
             message = (f"no hub found in {syn.rounds} rounds; the strategy wins only from its own "
                        f"{len(strategy.nodes)} nodes")
     with timings("check"):

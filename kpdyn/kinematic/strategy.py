@@ -9,7 +9,7 @@ import numpy as np
 
 from ..errors import InvalidInputError
 
-__all__ = ["Caps", "Responses", "StrategyNode", "Strategy", "export_strategy"]
+__all__ = ["Caps", "Tolerances", "Responses", "StrategyNode", "Strategy", "export_strategy"]
 
 
 class Responses(Mapping):
@@ -136,14 +136,47 @@ class Caps:
         return v, a, min(v, self.creep) if self.creep is not None else v
 
 
+@dataclass(frozen=True)
+class Tolerances:
+    """Execution errors a dynamic strategy is certified against (docs/model.md section 5).
+
+    - `position_error` (distance): every pursuer may be up to this far from where the strategy
+      puts it, at every instant; every blocking margin then exceeds it, every response has that
+      much distance to spare, and it must stay below `r/2` (the close-in ends `r/2` from the anchor).
+    - `reaction_delay` (time): a pursuer starts its answer to a pass only this long after the pass
+      starts (until then it carries on with its move).
+    """
+
+    position_error: float = 0.0
+    reaction_delay: float = 0.0
+
+    def __post_init__(self):
+        for name in ("position_error", "reaction_delay"):
+            value = getattr(self, name)
+            try:
+                x = float(value)
+            except (TypeError, ValueError):
+                raise InvalidInputError(f"{name} must be a number >= 0, got {value!r}") from None
+            if isinstance(value, bool) or not (np.isfinite(x) and x >= 0):
+                raise InvalidInputError(f"{name} must be a finite number >= 0, got {value!r}")
+            object.__setattr__(self, name, x)
+
+    @property
+    def any(self) -> bool:
+        """True when some tolerance is positive."""
+        return self.position_error > 0 or self.reaction_delay > 0
+
+
 @dataclass(frozen=True, eq=False)
 class Strategy:
     """A finite ranked strategy; `hub` `(m, 2)` is a node configuration at every anchor, or None;
-    `caps` what the pursuers limit themselves to while playing it."""
+    `caps` what the pursuers limit themselves to while playing it; `tolerates` the execution errors
+    it is certified against (dynamic strategies)."""
 
     nodes: tuple[StrategyNode, ...]
     hub: np.ndarray | None
     caps: Caps = Caps()
+    tolerates: Tolerances = Tolerances()
 
     def __post_init__(self):
         object.__setattr__(self, "nodes", tuple(self.nodes))
@@ -151,9 +184,11 @@ class Strategy:
             object.__setattr__(self, "hub", _frozen_array("hub", self.hub))
         if not isinstance(self.caps, Caps):
             raise InvalidInputError(f"caps must be a kpdyn Caps, got {type(self.caps).__name__}")
+        if not isinstance(self.tolerates, Tolerances):
+            raise InvalidInputError(f"tolerates must be a kpdyn Tolerances, got {type(self.tolerates).__name__}")
 
     def __reduce__(self):
-        return Strategy, (self.nodes, self.hub, self.caps)
+        return Strategy, (self.nodes, self.hub, self.caps, self.tolerates)
 
     @property
     def anchors_covered(self) -> tuple[int, ...]:
@@ -161,7 +196,7 @@ class Strategy:
         return tuple(sorted({node.anchor for node in self.nodes}))
 
 
-def export_strategy(synthesis, roots, hub=None, caps: Caps = Caps()) -> Strategy:
+def export_strategy(synthesis, roots, hub=None, caps: Caps = Caps(), tolerates: Tolerances = Tolerances()) -> Strategy:
     """Relabel the part of a synthesis reachable from `roots` into fixed-label nodes.
 
     `roots` are `(node id, labels)`: exported pursuer `j` is the node's pursuer `labels[j]`;
@@ -192,4 +227,4 @@ def export_strategy(synthesis, roots, hub=None, caps: Caps = Caps()) -> Strategy
         responses = {t: visit(j, tuple(int(v) for v in perm[lab])) for t, (j, perm) in node.responses.items()}
         out.append(StrategyNode(node.anchor, node.positions[lab], node.rank, rep, Responses(responses)))
         done += 1
-    return Strategy(tuple(out), hub, caps)
+    return Strategy(tuple(out), hub, caps, tolerates)
