@@ -19,7 +19,8 @@ from .game import Game
 from .kinematic.solve import Solution
 from .persistence import Document, certificate_kind
 
-__all__ = ["Check", "RecheckReport", "recheck", "register_check"]
+__all__ = ["Check", "RecheckReport", "recheck", "register_check", "strategy_checks", "certificate_checks",
+           "can_check"]
 
 
 @dataclass(frozen=True)
@@ -58,6 +59,22 @@ def register_check(kind: str, check: Callable) -> None:
     if not isinstance(kind, str) or not kind or not callable(check):
         raise InvalidInputError(f"register_check needs a kind string and a callable, got {kind!r}, {check!r}")
     _CHECKS[kind] = check
+
+
+def can_check(kind: str) -> bool:
+    """Whether evader certificates of `kind` have a registered re-verification."""
+    return kind in _CHECKS
+
+
+def strategy_checks(game: Game, limits, strategy, claim_hub: bool) -> list[Check]:
+    """Re-verify `strategy` in `game` (dynamic with `limits`, else kinematic), at its caps and
+    tolerances; with `claim_hub` also that it has a hub."""
+    return _strategy_checks(game, limits, strategy, claim_hub)
+
+
+def certificate_checks(game: Game, certificate, limits=None) -> list[Check]:
+    """Re-verify an evader certificate in `game` (a failing check if its kind has none registered)."""
+    return _certificate_checks(game, certificate, limits)
 
 
 def _strategy_checks(game: Game, limits, strategy, claim_hub: bool) -> list[Check]:

@@ -44,13 +44,13 @@ class Closure:
 
 def _pursuers_hold(study: Study, key, solution) -> bool:
     """The source's strategy, at its caps, wins from every start (a hub) in the game of `key`."""
-    from ..recheck import _strategy_checks
+    from ..recheck import strategy_checks
 
     if solution.strategy is None:
         return False
     game, limits = cell_game(study, key)
     try:
-        checks = _strategy_checks(game, limits, solution.strategy, True)
+        checks = strategy_checks(game, limits, solution.strategy, True)
     except KpdynError:  # a strategy the checker cannot take is not a win
         return False
     return bool(checks) and all(c.ok for c in checks)
@@ -60,14 +60,14 @@ def _evader_holds(study: Study, key, solution) -> bool:
     """The source's evader certificate re-verifies in the game of `key` (a kinematic certificate
     is checked in the kinematic game, which bounds every acceleration from the evader's side)."""
     from ..codecs import certificate_kind
-    from ..recheck import _CHECKS, _certificate_checks
+    from ..recheck import can_check, certificate_checks
 
     certificate = solution.evader_certificate
-    if certificate is None or certificate_kind(certificate) not in _CHECKS:
+    if certificate is None or not can_check(certificate_kind(certificate)):
         return False
     game, limits = cell_game(study, key)
     try:
-        checks = _certificate_checks(game, certificate, limits)
+        checks = certificate_checks(game, certificate, limits)
     except KpdynError:
         return False
     return bool(checks) and all(c.ok for c in checks)
