@@ -36,6 +36,8 @@ def _parser() -> argparse.ArgumentParser:
     accel = _Parser(add_help=False)
     accel.add_argument("--max-acceleration", type=float, default=None,
                        help="acceleration bound of the pursuers (distance/time^2); omit for the kinematic game")
+    accel.add_argument("--max-jerk", type=float, default=None,
+                       help="dynamic game: jerk bound of the pursuers (distance/time^3; default none)")
     accel.add_argument("--creep", type=float, default=None,
                        help="dynamic game: braking time from the creep speed of repositions and close-ins, as a "
                             "fraction of the shortest pass time (default 0.001)")

@@ -86,9 +86,6 @@ def _strategy_checks(game: Game, limits, strategy, claim_hub: bool) -> list[Chec
     else:
         from .dynamic.checker import check_strategy
 
-        if limits.max_jerk is not None or limits.norm != "euclidean":  # the checker would not be sound
-            raise InvalidInputError(f"the dynamic checker models double integrators with a Euclidean bound: cannot "
-                                    f"re-check limits with max_jerk={limits.max_jerk!r}, norm={limits.norm!r}")
         caps = strategy.caps
         report = check_strategy(game, limits, strategy)  # at the strategy's caps
         where = (f"dynamic game, max acceleration {limits.max_acceleration:g}, pursuer speed {game.pursuer_speed:g}"

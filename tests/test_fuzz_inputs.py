@@ -49,7 +49,7 @@ def _api_cases():
         for v in [None, P, "game"]:
             cases.append(("solve.game", lambda v=v, limits=limits: kpdyn.solve(v, limits=limits)))
         cases.append(("solve.pursuers", lambda limits=limits: kpdyn.solve(kpdyn.Game(P, 10 ** 9, 0.5), limits=limits)))
-    for v in ["10", 10, Limits(10.0, max_jerk=5.0), Limits(10.0, norm="box")]:
+    for v in ["10", 10]:
         cases.append(("solve.limits", lambda v=v: kpdyn.solve(GAME, limits=v)))
     for v in [[], [0], [1.5], ["a"], 5, [math.nan]]:
         cases.append(("solve.cruise_ladder", lambda v=v: kpdyn.solve(GAME, limits=Limits(10.0), cruise_ladder=v)))

@@ -353,9 +353,14 @@ def test_loads_is_strict_json(square):
     assert loads(text).value.outcome == "pursuers"
 
 
-def test_limits_the_dynamic_checker_cannot_model_exit_2(dynamic, tmp_path, capsys):
+def test_box_and_jerk_limits_are_rechecked(dynamic, tmp_path, capsys):
+    # a box bound allows every Euclidean motion: the strategy holds
     path = kpdyn.save(dynamic.strategy, tmp_path / "box.json", game=dynamic.game, limits=Limits(1e4, norm="box"))
     code, out = _check_cli(path, capsys)
-    assert code == 2 and "cannot re-check limits with max_jerk=None, norm='box'" in out.err
+    assert code == 0, out.out
+    # a double-integrator strategy switches acceleration at once: no jerk bound allows it
+    path = kpdyn.save(dynamic.strategy, tmp_path / "jerk.json", game=dynamic.game, limits=Limits(1e4, max_jerk=1e6))
+    code, out = _check_cli(path, capsys)
+    assert code == 1 and "needs jerk without bound" in out.out
     with pytest.raises(kpdyn.InvalidInputError, match="limits must be a kpdyn.dynamic.Limits or None"):
         kpdyn.save(dynamic.strategy, tmp_path / "x.json", game=dynamic.game, limits=1e4)

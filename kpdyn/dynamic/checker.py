@@ -23,7 +23,7 @@ from ..kinematic.checker import CheckReport, check_nodes
 from ..kinematic.strategy import Caps, Tolerances
 from .limits import Limits
 
-__all__ = ["check_strategy", "inside_inner", "move_time", "margin_lower_bounds", "walk_holds"]
+__all__ = ["check_strategy", "inside_inner", "move_time", "creep_brake", "margin_lower_bounds", "walk_holds"]
 
 
 def _peak_brake(d: float, v: float, a: float) -> float:
@@ -31,34 +31,88 @@ def _peak_brake(d: float, v: float, a: float) -> float:
     return min(v, math.sqrt(a * max(d, 0.0))) / a
 
 
-def move_time(d: float, v: float, a: float) -> float:
-    """Rest-to-rest time over distance `d` (bang-coast-bang), time units."""
-    return 2.0 * math.sqrt(d / a) if d <= v * v / a else d / v + v / a
+def _speed_ramp(w: float, a: float, j: float | None) -> float:
+    """Least time to change speed by `w` with zero acceleration at both ends."""
+    if j is None:
+        return w / a
+    return w / a + a / j if w * j >= a * a else 2.0 * math.sqrt(max(w, 0.0) / j)
+
+
+def _reach(t, v: float, a: float, j: float | None = None):
+    """Farthest distance from rest in time `t >= 0` (vectorised): ramp to `v` as fast as possible,
+    then coast. With jerk, the velocity of the ramp is integrated phase by phase."""
+    t = np.asarray(t, float)
+    if j is None:
+        return np.where(t <= v / a, 0.5 * a * t * t, v * t - 0.5 * v * v / a)
+    ramp = _speed_ramp(v, a, j)
+    top = min(a, math.sqrt(v * j))  # the highest acceleration of the ramp
+    rise = top / j  # jerk-up (and jerk-down) phase
+    hold = ramp - 2 * rise  # at `top`
+    # velocity: j t^2/2 on [0, rise], then + top (t - rise), then the mirror image; positions:
+    x1, w1 = j * rise ** 3 / 6, 0.5 * top * rise
+    x2, w2 = x1 + w1 * hold + 0.5 * top * hold * hold, w1 + top * hold
+    s1, s2, s3 = np.minimum(t, rise), np.clip(t - rise, 0, hold), np.clip(t - rise - hold, 0, rise)
+    up = j * s1 ** 3 / 6
+    mid = np.where(t > rise, w1 * s2 + 0.5 * top * s2 * s2, 0.0)
+    down = np.where(t > rise + hold, w2 * s3 + 0.5 * top * s3 * s3 - j * s3 ** 3 / 6, 0.0)
+    dist_ramp = x2 + w2 * rise + 0.5 * top * rise * rise - j * rise ** 3 / 6
+    return np.where(t <= ramp, up + mid + down, dist_ramp + v * (t - ramp))
+
+
+def move_time(d: float, v: float, a: float, j: float | None = None) -> float:
+    """Rest-to-rest time over distance `d`, time units: bang-coast-bang, or with jerk an S-curve
+    (peak speed by bisection on `d = w * ramp(w)`, a symmetric ramp covering `w ramp / 2` each way)."""
+    if j is None:
+        return 2.0 * math.sqrt(d / a) if d <= v * v / a else d / v + v / a
+    ramp = _speed_ramp(v, a, j)
+    if d >= v * ramp:
+        return d / v + ramp
+    lo, hi = 0.0, v
+    for _ in range(80):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if mid * _speed_ramp(mid, a, j) <= d else (lo, mid)
+    return 2.0 * _speed_ramp(hi, a, j)
+
+
+def creep_brake(u: float, a: float, j: float | None) -> tuple[float, float]:
+    """`(time, offset)`: braking from any state of a creeping move (speed `<= u`) takes at most
+    `time`, and the stop lies within `offset` of the segment. Without jerk: `u/a`, on the segment.
+    With jerk (creep acceleration `<= A = min(a, sqrt(u j))`): zero the acceleration in `A/j`
+    (speed change `<= A^2/(2j) <= u/2`), then stop from `<= 1.5 u`; the pursuer never goes faster
+    than `1.5 u`, so it moves at most `1.5 u` times that."""
+    if j is None:
+        return u / a, 0.0
+    A = min(a, math.sqrt(u * j))
+    t = A / j + _speed_ramp(1.5 * u, a, j)
+    return t, 1.5 * u * t
 
 
 def inside_inner(game: Game, limits: Limits, source: int, target: int, point, delay: float, slack: float) -> bool:
     """Does a pursuer that brakes for at most `delay` and stops at `point` intercept source->target?
 
-    True iff some `tau >= delay + v/a` has `|point - b(tau)| <= r + v (tau - delay) - v^2/(2a) - slack`,
-    or `|point - p_t| <= r + D(T - delay) - slack` (the disc at the target).
+    With `t_v, d_v` the time and distance of the ramp to full speed (`v/a`, `v^2/(2a)` without
+    jerk): true iff some `tau >= delay + t_v` has `|point - b(tau)| <= r + d_v + v (tau - delay - t_v)
+    - slack`, or `|point - p_t| <= r + D(T - delay) - slack` (the disc at the target).
     """
     p = game.layout.anchors
     ve, v, a, r = game.evader_speed, game.pursuer_speed, limits.max_acceleration, game.capture_radius
+    j = limits.max_jerk
     dx, dy = p[target][0] - p[source][0], p[target][1] - p[source][1]
     length = math.hypot(dx, dy)
     T = length / ve
     if T < delay:
         return False
     rest = T - delay
-    reach = 0.5 * a * rest * rest if rest <= v / a else v * rest - 0.5 * v * v / a
-    if math.dist(point, p[target]) <= r + reach - slack:
+    if math.dist(point, p[target]) <= r + float(_reach(rest, v, a, j)) - slack:
         return True
-    t1 = delay + v / a
+    t_v = _speed_ramp(v, a, j)
+    d_v = float(_reach(t_v, v, a, j))
+    t1 = delay + t_v
     if T < t1:
         return False
     ux, uy = dx / length, dy / length
     wx, wy = point[0] - p[source][0], point[1] - p[source][1]
-    rho = r - v * delay - 0.5 * v * v / a - slack  # radius rho + v tau
+    rho = r + d_v - v * t1 - slack  # radius rho + v tau
     lo = max(t1, -rho / v)
     if lo > T:
         return False
@@ -67,10 +121,6 @@ def inside_inner(game: Game, limits: Limits, source: int, target: int, point, de
     qc = wx * wx + wy * wy - rho * rho
     candidates = [lo, T] + ([min(max(-qb / (2 * qa), lo), T)] if qa > 0 else [])
     return min(qa * t * t + qb * t + qc for t in candidates) <= 0.0
-
-
-def _reach_from_rest(t: np.ndarray, v: float, a: float) -> np.ndarray:
-    return np.where(t <= v / a, 0.5 * a * t * t, v * t - 0.5 * v * v / a)
 
 
 def margin_lower_bounds(game: Game, limits: Limits, source: int, target: int, points, delay: float,
@@ -96,7 +146,8 @@ def margin_lower_bounds(game: Game, limits: Limits, source: int, target: int, po
 
     def value(tau):  # tau (P, G)
         bx, by = velocity[0] * tau, velocity[1] * tau
-        return r + _reach_from_rest(tau - delay, v, a) - np.hypot(rel[:, :1] - bx, rel[:, 1:] - by)
+        return r + _reach(np.maximum(tau - delay, 0.0), v, a, limits.max_jerk) - np.hypot(rel[:, :1] - bx,
+                                                                                          rel[:, 1:] - by)
 
     step = resolution / (v + ve)
     count = int(min(max(math.ceil((T - delay) / step), 8), 20000)) + 1
@@ -146,44 +197,53 @@ def check_strategy(game: Game, limits: Limits, strategy, *, tol: float = 1e-12) 
     caps = getattr(strategy, "caps", None) or Caps()
     tolerates = getattr(strategy, "tolerates", None) or Tolerances()
     eps, react = tolerates.position_error, tolerates.reaction_delay
-    problem = caps.violation(game.pursuer_speed, limits.max_acceleration)
+    problem = caps.violation(game.pursuer_speed, limits.max_acceleration, limits.max_jerk)
     if problem:
         return CheckReport(False, (problem,), 0, 0)
     v, a, u = caps.resolve(game.pursuer_speed, limits.max_acceleration)
-    game, limits = game.with_speed(v), Limits(a)  # the pursuers hold themselves to the caps
+    j = caps.jerk  # a box bound allows every Euclidean motion: checked as Euclidean (sound)
+    game, limits = game.with_speed(v), Limits(a, j)  # the pursuers hold themselves to the caps
     p, m = game.layout.anchors, game.pursuers
     r = game.capture_radius
+    brake_time, offset = creep_brake(u, a, j)
+    if j is None:
+        def brake(d):  # a rest-to-rest move of length d peaks at min(u, sqrt(a d))
+            return _peak_brake(d, u, a)
+    else:
+        def brake(d):
+            return brake_time
+    eps = eps + offset  # a stop off the segment counts like a position error
 
     def inside(s, t, point, delay, slack):  # with the tolerances
         return inside_inner(game, limits, s, t, point, delay + react, slack + eps)
 
     def closes_in(s, x, slack):
-        if any(math.dist(x[j], p[s]) <= r - eps for j in range(m)):
+        if any(math.dist(x[i], p[s]) <= r - eps for i in range(m)):
             return []
         if r <= 2 * eps:
             return [f"closes in, but the capture radius {r:g} is not above twice the position error {eps:g}"]
         problems = []
         walks = []
-        for j in range(m):
-            d = math.dist(x[j], p[s])
-            walks.append((p[s] + (x[j] - p[s]) * (0.5 * r / d), _peak_brake(d - 0.5 * r, u, a)))
+        for i in range(m):
+            d = math.dist(x[i], p[s])
+            walks.append((p[s] + (x[i] - p[s]) * (0.5 * r / d), brake(d - 0.5 * r)))
         for t in (t for t in range(game.layout.n) if t != s):
             # the convex inner region (both ends suffice), else the exact region, sampled
-            if not any(inside(s, t, x[j], delay, slack) and inside(s, t, q, delay, slack)
-                       for j, (q, delay) in enumerate(walks)) and \
-                    not any(walk_holds(game, limits, s, t, x[j], q, delay + react, slack + eps, r / 32)
-                            for j, (q, delay) in enumerate(walks)):
+            if not any(inside(s, t, x[i], delay, slack) and inside(s, t, q, delay, slack)
+                       for i, (q, delay) in enumerate(walks)) and \
+                    not any(walk_holds(game, limits, s, t, x[i], q, delay + react, slack + eps, r / 32)
+                            for i, (q, delay) in enumerate(walks)):
                 problems.append(f"closes in but lane {s}->{t} is not held on the walk in")
         return problems
 
     def held(s, t, x, y, slack):
-        return any(inside(s, t, x[j], _peak_brake(math.dist(x[j], y[j]), u, a), slack)
-                   and inside(s, t, y[j], _peak_brake(math.dist(x[j], y[j]), u, a), slack) for j in range(m))
+        return any(inside(s, t, x[i], brake(math.dist(x[i], y[i])), slack)
+                   and inside(s, t, y[i], brake(math.dist(x[i], y[i])), slack) for i in range(m))
 
     def response(s, t, x, y, z):
         T = game.pass_time(s, t)
-        worst = max(_peak_brake(math.dist(x[j], y[j]), u, a) + react
-                    + move_time(max(math.dist(x[j], z[j]), math.dist(y[j], z[j])) + eps, v, a) for j in range(m))
+        worst = max(brake(math.dist(x[i], y[i])) + react
+                    + move_time(max(math.dist(x[i], z[i]), math.dist(y[i], z[i])) + eps, v, a, j) for i in range(m))
         return f"needs {worst:.9g} > pass time {T:.9g}" if worst > T else None
 
     return check_nodes(game, strategy, closes_in=closes_in, held=held, response=response, tol=tol)

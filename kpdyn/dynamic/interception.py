@@ -23,7 +23,9 @@ point, which gives an *outer* value. A verdict built on the inner value is never
 its two end discs: a kinematic region of a lane shortened to start at `b(t1)`, with capture radius
 `r + v^2/(2a)`. Lanes shorter than that keep only the disc at their target.
 
-These functions model double integrators: `limits.max_jerk` must be None.
+With a jerk bound (`limits.max_jerk`) `D` is the jerk-limited reach of `motion_models.JerkLimited`,
+still convex and linear after its ramp, so `inner_lanes` and `lane_margin_from_rest` take it;
+`moving_lane_margins` models double integrators only.
 """
 
 from __future__ import annotations
@@ -35,16 +37,17 @@ from ..game import Game
 from ..kinematic.regions import LaneSet, lane_set, margins
 from ..layout import Lane
 from .limits import Limits
+from .motion_models import DoubleIntegrator, model_for
 
 __all__ = ["lane_margin_from_rest", "moving_lane_margins", "inner_lanes", "maximise_reach"]
 
 
-def _check(game: Game, limits: Limits):
+def _check(game: Game, limits: Limits, jerk: bool = False):
     if not isinstance(game, Game):
         raise InvalidInputError(f"game must be a kpdyn.Game, got {type(game).__name__}")
     if not isinstance(limits, Limits):
         raise InvalidInputError(f"limits must be a kpdyn.dynamic.Limits, got {type(limits).__name__}")
-    if limits.max_jerk is not None:
+    if limits.max_jerk is not None and not jerk:
         raise InvalidInputError(f"interception regions model double integrators: limits.max_jerk must be "
                                 f"None, got {limits.max_jerk!r}")
 
@@ -129,15 +132,17 @@ def maximise_reach(g, alpha, beta, lo, hi, tol: float, *, cells: int = 16, max_i
     return lower, np.maximum(upper, lower)
 
 
-def _reach_function(r: float, v: float, a: float, start, capped: bool = True):
-    """`g(tau, i) = r + D(tau - start_i)` (D capped at speed v) or the uncapped `r + a tau^2 / 2`."""
+def _reach_function(r: float, v: float, a: float, start, capped: bool = True, motion=None):
+    """`g(tau, i) = r + D(tau - start_i)` (D capped at speed v, or `motion.reach`) or the uncapped
+    `r + a tau^2 / 2`."""
     start = np.asarray(start, float)
+    motion = motion or DoubleIntegrator(v, a)
 
     def g(tau, i):
         t = np.maximum(tau - start[i], 0.0)
         if not capped:
             return r + 0.5 * a * t * t
-        return r + np.where(t <= v / a, 0.5 * a * t * t, v * t - 0.5 * v * v / a)
+        return r + motion.reach(t)
 
     return g
 
@@ -159,14 +164,15 @@ def lane_margin_from_rest(game: Game, limits: Limits, lane: Lane, points, *, tol
     default `1e-9` of the layout diameter) of the exact maximum. With `delay > 0` (time units)
     the pursuers start only that long after the pass: `max_{delay <= tau <= T} r + D(tau - delay)
     - |x - b(tau)|`, the margin of a pursuer that first brakes for at most `delay` and stops at
-    `x`. It is 1-Lipschitz in `x`.
+    `x`. It is 1-Lipschitz in `x`. A jerk bound in `limits` is honoured.
     """
-    _check(game, limits)
+    _check(game, limits, jerk=True)
     x = _points("points", points)
     ps, e, T = _lane_geometry(game, lane)
     flat = x.reshape(-1, 2)
     P = len(flat)
-    g = _reach_function(game.capture_radius, game.pursuer_speed, limits.max_acceleration, np.full(P, float(delay)))
+    g = _reach_function(game.capture_radius, game.pursuer_speed, limits.max_acceleration, np.full(P, float(delay)),
+                        motion=model_for(game.pursuer_speed, limits))
     beta = np.repeat((-game.evader_speed * e)[None, :], P, axis=0)
     low, _ = maximise_reach(g, flat - ps, beta, np.full(P, float(delay)), np.full(P, T), _tolerance(game, tol))
     return low.reshape(x.shape[:-1])
@@ -208,18 +214,19 @@ def inner_lanes(game: Game, limits: Limits, lanes=None, *, delay: float = 0.0) -
 
     A pursuer whose braking (if any) takes at most `delay` (time units) and ends inside the region
     of lane `l` intercepts a pass on `l` that starts at that moment. With `delay = 0` these are
-    inner regions for pursuers at rest.
+    inner regions for pursuers at rest. A jerk bound in `limits` is honoured (`motion_models`).
     """
-    _check(game, limits)
+    _check(game, limits, jerk=True)
     base = lane_set(game, lanes)
-    v, a, r, ve = game.pursuer_speed, limits.max_acceleration, game.capture_radius, game.evader_speed
+    motion = model_for(game.pursuer_speed, limits)
+    r, ve = game.capture_radius, game.evader_speed
     T = base.lengths / ve
-    t1 = delay + v / a
+    t1 = delay + motion.ramp_time
     long = T >= t1
     shift = np.where(long, ve * t1, base.lengths)
     starts = base.starts + shift[:, None] * base.directions
     after = np.maximum(T - delay, 0.0)
     empty = -(10.0 * game.layout.scale + 1.0)  # no point of the layout is inside
-    radius = np.where(long, r + 0.5 * v * v / a, np.where(T >= delay, r + 0.5 * a * after * after, empty))
+    radius = np.where(long, r + motion.ramp_distance, np.where(T >= delay, r + motion.reach(after), empty))
     return LaneSet(base.sources, base.targets, starts, base.ends.copy(), base.directions,
                    base.lengths - shift, base.speed_ratio, radius)

@@ -5,13 +5,15 @@ while the ball rests, *creep*: their speed is capped at `u` (the strategy's `cap
 any instant a pursuer can brake within `delay = u/a` and the brake point lies on the rest of its
 segment (its plan stops by then). Time spent creeping costs the pursuers nothing: the evader
 gains nothing by waiting, and every move still ends. Responses to a pass go at top speed `v`.
-Hence (docs/model.md section 5):
+The physics (reach, rest-to-rest moves, braking) comes from `motion_models`; with a jerk bound
+braking takes longer and may stop `offset` off the segment, which is taken off every margin
+like a position error. Hence (docs/model.md section 5):
 
 - a lane is *held* through a move by a pursuer whose whole segment lies in the lane's inner region
   for braking delay `delay` (`interception.inner_lanes`; convex, so both ends suffice);
 - a *response* node is reachable if each pursuer can brake and then move rest-to-rest to it
   within the pass time: distance at most `R(T - delay)` from both ends of its segment
-  (`profiles.rest_to_rest_distance`; the distance to a segment is largest at an end);
+  (`motion_models`; the distance to a segment is largest at an end);
 - a node *closes in* if some pursuer is within `r` of the anchor, or every lane out of it is
   held by a pursuer whose walk to the point at distance `r/2` from the anchor stays in its
   region; the walk then ends in capture. The walk stays in the convex inner region (both ends
@@ -19,8 +21,9 @@ Hence (docs/model.md section 5):
   rest (`interception.lane_margin_from_rest`), which near the anchor is much larger: it holds
   the capture tube around the lane. That region is not convex, but its margin is 1-Lipschitz,
   so margins at the ends of each piece of the walk bound it on the piece; pieces are halved down
-  to `h = r/16` (`WALK_SPACING`) until the bound is at least `h/2 + delta`. With `r = 0` only the first case remains: a pursuer that must brake cannot
-  reach the apex of a lane's region in time.
+  to `h = r/16` (`WALK_SPACING`) until the bound is at least `h/2 + delta`. With `r = 0` only
+  the first case remains: a pursuer that must brake cannot reach the apex of a lane's region in
+  time.
 """
 
 from __future__ import annotations
@@ -32,17 +35,11 @@ from ..kinematic.regions import LaneSet, margins
 from ..kinematic.strategy import Caps, Tolerances
 from .interception import inner_lanes, lane_margin_from_rest
 from .limits import Limits
-from .profiles import rest_to_rest_distance
+from .motion_models import model_for
 
-__all__ = ["DynamicModel", "braking_delay", "walk_points", "WALK_SPACING"]
+__all__ = ["DynamicModel", "walk_points", "WALK_SPACING"]
 
 WALK_SPACING = 1.0 / 16  # samples of a close-in walk, in units of the capture radius
-
-
-def braking_delay(game: Game, limits: Limits, creep: float | None = None) -> float:
-    """Longest time (time units) a pursuer moving at most at `creep` (default `pursuer_speed`) needs to stop."""
-    v = game.pursuer_speed if creep is None else min(creep, game.pursuer_speed)
-    return v / limits.max_acceleration
 
 
 def walk_points(game: Game, anchor: int, x: np.ndarray) -> np.ndarray:
@@ -75,19 +72,21 @@ class DynamicModel:
     def __init__(self, game: Game, limits: Limits, creep: float | None = None,
                  tolerates: Tolerances = Tolerances()):
         self.game, self.limits, self.tolerates = game, limits, tolerates
-        eps = tolerates.position_error
-        self.delay = braking_delay(game, limits, creep) + tolerates.reaction_delay
-        self.caps = Caps(game.pursuer_speed, limits.max_acceleration,
-                         None if creep is None else min(creep, game.pursuer_speed))
+        v = game.pursuer_speed
+        self.motion = model_for(v, limits)
+        u = v if creep is None else min(creep, v)
+        # a stop may lie `offset` off the segment (jerk); it counts like a position error
+        self.offset = tolerates.position_error + self.motion.brake_offset(u)
+        self.delay = self.motion.brake_time(u) + tolerates.reaction_delay
+        self.caps = Caps(v, limits.max_acceleration, None if creep is None else u, limits.max_jerk)
         layout = game.layout
-        self._lanes = [_shrunk(inner_lanes(game, limits, layout.lanes_from(s), delay=self.delay), eps)
+        self._lanes = [_shrunk(inner_lanes(game, limits, layout.lanes_from(s), delay=self.delay), self.offset)
                        for s in range(layout.n)]
-        self.all_lanes = _shrunk(inner_lanes(game, limits, delay=self.delay), eps)
+        self.all_lanes = _shrunk(inner_lanes(game, limits, delay=self.delay), self.offset)
         self._reach = []
         for ls in self._lanes:
             T = np.hypot(*(layout.anchors[ls.targets] - layout.anchors[ls.sources]).T) / game.evader_speed
-            self._reach.append(rest_to_rest_distance(np.maximum(T - self.delay, 0.0), game.pursuer_speed, limits)
-                               - eps)
+            self._reach.append(self.motion.rest_to_rest_distance(T - self.delay) - self.offset)
 
     def lanes(self, s: int):
         return self._lanes[s]
@@ -96,7 +95,7 @@ class DynamicModel:
         return self._reach[s]
 
     def closes_in(self, s: int, x: np.ndarray, delta: float) -> bool:
-        eps = self.tolerates.position_error
+        eps = self.offset
         if np.min(np.hypot(*(x - self.game.layout.anchors[s]).T)) <= self.game.capture_radius - eps:
             return True
         if self.game.capture_radius <= 2 * eps:  # the walk ends r/2 from the anchor: r/2 + eps < r

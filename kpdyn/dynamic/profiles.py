@@ -9,7 +9,8 @@ For a double integrator with `|x'| <= v`, `|x''| <= a` (docs/model.md section 5)
 
 These are one-degree-of-freedom results: along a straight line in the Euclidean model, or along
 one axis of the box model. With `limits.max_jerk` set they come from Ruckig's exact 1-DoF
-profiles instead (a loop over the values; use them off the hot paths). Units: distance, time.
+profiles instead (a loop over the values; use them off the hot paths), which is how the closed
+forms of `motion_models` are tested. Units: distance, time.
 """
 
 from __future__ import annotations
@@ -20,6 +21,7 @@ import numpy as np
 from ..errors import InvalidInputError
 from ..validation import positive
 from .limits import Limits
+from .motion_models import DoubleIntegrator
 
 __all__ = ["rest_to_rest_time", "rest_to_rest_distance", "reach_distance", "stopping_time",
            "stopping_distance"]
@@ -79,7 +81,7 @@ def rest_to_rest_time(distance, speed, limits: Limits):
     d, v, lim = _nonnegative("distance", distance), _speed(speed), _limits(limits)
     a = lim.max_acceleration
     if lim.max_jerk is None:
-        return np.where(d <= v * v / a, 2.0 * np.sqrt(d / a), d / v + v / a)
+        return DoubleIntegrator(v, a).rest_to_rest_time(d)
     flat = [0.0 if x == 0 else _ruckig_rest_to_rest(float(x), v, a, lim.max_jerk) for x in d.ravel()]
     return np.array(flat).reshape(d.shape)
 
@@ -89,7 +91,7 @@ def rest_to_rest_distance(time, speed, limits: Limits):
     T, v, lim = _nonnegative("time", time), _speed(speed), _limits(limits)
     a = lim.max_acceleration
     if lim.max_jerk is None:
-        return np.where(T <= 2.0 * v / a, 0.25 * a * T * T, v * (T - v / a))
+        return DoubleIntegrator(v, a).rest_to_rest_distance(T)
     out = []
     for t in T.ravel():  # invert the monotone Ruckig time by bisection, to 1e-12 relative
         lo, hi = 0.0, v * t
@@ -111,7 +113,7 @@ def reach_distance(time, speed, limits: Limits):
     T, v, lim = _nonnegative("time", time), _speed(speed), _limits(limits)
     a = lim.max_acceleration
     if lim.max_jerk is None:
-        return np.where(T <= v / a, 0.5 * a * T * T, v * T - 0.5 * v * v / a)
+        return DoubleIntegrator(v, a).reach(T)
     tr = _ruckig_ramp(0.0, v, v, a, lim.max_jerk)
     ramp = tr.duration
     end = tr.at_time(ramp)[0][0]

@@ -34,12 +34,12 @@ __all__ = ["solve", "critical_speed"]
 def _limits(limits) -> Limits:
     if not isinstance(limits, Limits):
         raise InvalidInputError(f"limits must be a kpdyn.dynamic.Limits, got {type(limits).__name__}")
-    if limits.max_jerk is not None:
-        raise InvalidInputError(f"the dynamic solver models double integrators: limits.max_jerk must be None, "
-                                f"got {limits.max_jerk!r} (jerk bounds apply to plan_transition and verify)")
-    if limits.norm != "euclidean":
-        raise InvalidInputError(f"the dynamic solver uses the Euclidean norm, got limits.norm={limits.norm!r}")
     return limits
+
+
+def _euclidean(limits: Limits) -> Limits:
+    """The limits the synthesis plans with: a box bound allows every Euclidean motion (sound)."""
+    return limits if limits.norm == "euclidean" else Limits(limits.max_acceleration, limits.max_jerk)
 
 
 CRUISE_LADDER = (1.0, 0.9, 0.8, 0.7)
@@ -66,13 +66,14 @@ def _creep(creep) -> float | None:
 def _solve_at(game: Game, limits: Limits, method: str, tol: float, max_rounds: int, evader: str, h,
               progress=None, creep: float | None = CREEP, tolerates: Tolerances = Tolerances()) -> Solution:
     t0 = time.perf_counter()
-    model = DynamicModel(game, limits, creep_speed(game, limits, creep), tolerates)
+    plan = _euclidean(limits)
+    model = DynamicModel(game, plan, creep_speed(game, plan, creep), tolerates)
     lanes = model.all_lanes
     seconds = time.perf_counter() - t0
     if progress is not None:
         progress("inner regions", seconds)
     sol = solve_with(game, method=method, tol=tol, max_rounds=max_rounds, lanes=lanes, model=model,
-                     checker=lambda g, strategy: check_strategy(g, limits, strategy), limits=limits,
+                     checker=lambda g, strategy: check_strategy(g, plan, strategy), limits=limits,
                      evader=evader, h=h, progress=progress)
     return replace(sol, timings={"inner regions": seconds, **sol.timings})
 
@@ -97,6 +98,9 @@ def solve(game: Game, limits: Limits, *, method: str = "general", tol: float = 1
           cruise_ladder=CRUISE_LADDER, evader: str = "auto", h: float | None = None, progress=None,
           creep: float | None = CREEP, position_error: float = 0.0, reaction_delay: float = 0.0) -> Solution:
     """Decide `game` for pursuers bounded by `limits` (see `kpdyn.kinematic.solve` for the options).
+
+    `limits` may bound the jerk (the moves are then jerk-limited S-curves, `motion_models`) and may
+    use the box norm (planned, soundly, with the Euclidean bound it contains).
 
     Needs `game.capture_radius > 0` to certify a pursuer win (see `model`); with `r = 0` the
     answer is the evader certificate or undecided.

@@ -104,6 +104,8 @@ class Caps:
     - `creep`: top speed of repositions and close-in walks (distance / time), the moves made
       while the ball rests; None: `speed`. Creeping keeps braking short, so the lanes held during
       a move are nearly those held at rest; responses to a pass still go at `speed`.
+    - `jerk`: top jerk (distance / time^3) of a jerk-limited strategy; None: the strategy may use
+      any jerk (a double-integrator strategy), so it needs limits without a jerk bound.
 
     A strategy certified with caps wins in every game whose pursuers are at least as fast and
     at least as agile: the checkers verify it at the caps, after checking that the game allows them.
@@ -112,19 +114,24 @@ class Caps:
     speed: float | None = None
     acceleration: float | None = None
     creep: float | None = None
+    jerk: float | None = None
 
     def __post_init__(self):
-        for name in ("speed", "acceleration", "creep"):
+        for name in ("speed", "acceleration", "creep", "jerk"):
             object.__setattr__(self, name, _cap(name, getattr(self, name)))
 
-    def violation(self, speed: float, acceleration: float | None = None) -> str | None:
-        """Why a game with `speed` (and `acceleration`, dynamic) cannot play these caps, or None."""
+    def violation(self, speed: float, acceleration: float | None = None, jerk: float | None = None) -> str | None:
+        """Why a game with `speed` (and `acceleration`, `jerk`: dynamic, None unbounded) cannot
+        play these caps, or None."""
         if self.speed is not None and self.speed > speed * (1 + 1e-12):
             return f"the strategy moves at {self.speed:.9g}, faster than the pursuer speed {speed:.9g}"
         if self.acceleration is not None and acceleration is not None and \
                 self.acceleration > acceleration * (1 + 1e-12):
             return (f"the strategy accelerates at {self.acceleration:.9g}, more than the max acceleration "
                     f"{acceleration:.9g}")
+        if jerk is not None and (self.jerk is None or self.jerk > jerk * (1 + 1e-12)):
+            return (f"the strategy needs jerk {'without bound' if self.jerk is None else f'{self.jerk:.9g}'}, "
+                    f"more than the max jerk {jerk:.9g}")
         if self.creep is not None and self.creep > (self.speed or speed) * (1 + 1e-12):
             return f"the strategy creeps at {self.creep:.9g}, faster than its top speed {self.speed or speed:.9g}"
         return None

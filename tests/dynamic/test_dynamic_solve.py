@@ -54,11 +54,7 @@ def test_square_dynamic_high_converges_to_kinematic():
     assert slow.high >= kin.low
 
 
-def test_dynamic_solve_rejects_jerk_and_box():
-    with pytest.raises(ValueError, match="max_jerk"):
-        solve(SQUARE, Limits(10.0, max_jerk=5.0))
-    with pytest.raises(ValueError, match="norm"):
-        solve(SQUARE, Limits(10.0, norm="box"))
+def test_dynamic_solve_rejects_bad_limits():
     with pytest.raises(ValueError, match="limits"):
         solve(SQUARE, 10.0)
 
