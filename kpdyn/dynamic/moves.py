@@ -33,6 +33,7 @@ __all__ = ["plan_transition", "transition_time", "METHODS", "CHECK_TOLERANCE"]
 
 METHODS = ("ruckig", "collocation")
 CHECK_TOLERANCE = 1e-9  # relative slack on speed and acceleration bounds when re-checking samples
+_SQRT_HALF = 1.0 / math.sqrt(2.0)
 _INF = float("inf")
 
 
@@ -68,6 +69,16 @@ class _Otg:
         return cls._cache[dofs]
 
     _straight = None
+    _reused: dict = {}
+
+    @classmethod
+    def reused(cls, dofs: int):
+        """`(Ruckig, InputParameter, Trajectory)` kept for duration-only solves (not thread-safe)."""
+        if dofs not in cls._reused:
+            from ruckig import InputParameter, Ruckig, Trajectory as RTrajectory
+
+            cls._reused[dofs] = (Ruckig(dofs), InputParameter(dofs), RTrajectory(dofs))
+        return cls._reused[dofs]
 
     @classmethod
     def straight_duration(cls, dist: float, v: float, a: float, j: float) -> float:
@@ -276,10 +287,46 @@ def transition_time(starts, targets, game: Game, limits: Limits, *, start_veloci
         d = np.hypot(x1[:, 0] - x0[:, 0], x1[:, 1] - x0[:, 1]).tolist()
         return max(_Otg.straight_duration(di, v, a, jerk) if di > 0 else 0.0 for di in d)
     model = "inner" if bound == "upper" else "outer"
+    jerk = _INF if j is None else j
     worst = 0.0
     for i in range(game.pursuers):
-        piece = _plan_one(x0[i], w[i], x1[i], v, a, j, limits.norm, model, None)
-        if piece is None:
-            return _INF
-        worst = max(worst, piece.duration)
+        worst = max(worst, _duration_one(x0[i].tolist(), w[i].tolist(), x1[i].tolist(), v, a, jerk, limits.norm,
+                                         model))
     return worst
+
+
+def _duration_one(x0, w, x1, v, a, jerk, norm, model) -> float:
+    """The duration of `_plan_one`'s plan from a moving start, without building it (reused Ruckig
+    objects, plain lists: the hot path of `transition_time`); inf on failure."""
+    from ruckig import ControlInterface, Result
+
+    good = (Result.Working, Result.Finished)
+    scale = _SQRT_HALF if (norm == "euclidean" and model == "inner") else 1.0
+    total, start = 0.0, x0
+    speed = math.hypot(w[0], w[1])
+    if norm == "euclidean" and model == "inner" and max(abs(w[0]), abs(w[1])) > v * scale:
+        otg, inp, tr = _Otg.reused(1)  # brake along the velocity into the scaled box
+        inp.control_interface = ControlInterface.Velocity
+        inp.current_position, inp.current_velocity, inp.current_acceleration = [0.0], [speed], [0.0]
+        inp.target_velocity, inp.target_acceleration = [v * scale], [0.0]
+        inp.max_velocity, inp.max_acceleration, inp.max_jerk = [v], [a], [jerk]
+        inp.minimum_duration = None
+        if otg.calculate(inp, tr) not in good:
+            return _INF
+        total = tr.duration
+        run = tr.at_time(total)[0][0]
+        start = [x0[0] + run * w[0] / speed, x0[1] + run * w[1] / speed]
+        w = [w[0] / speed * v * scale, w[1] / speed * v * scale]
+    otg, inp, tr = _Otg.reused(2)
+    inp.control_interface = ControlInterface.Position
+    inp.current_position, inp.current_velocity, inp.current_acceleration = start, w, [0.0, 0.0]
+    inp.target_position, inp.target_velocity, inp.target_acceleration = x1, [0.0, 0.0], [0.0, 0.0]
+    inp.max_velocity, inp.max_acceleration = [v * scale] * 2, [a * scale] * 2
+    inp.max_jerk = [jerk * scale] * 2
+    inp.minimum_duration = None
+    try:
+        if otg.calculate(inp, tr) not in good:
+            return _INF
+    except RuntimeError:
+        return _INF
+    return total + tr.duration
