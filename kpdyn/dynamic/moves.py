@@ -301,6 +301,9 @@ def _duration_one(x0, w, x1, v, a, jerk, norm, model) -> float:
     from ruckig import ControlInterface, Result
 
     good = (Result.Working, Result.Finished)
+    if norm == "euclidean" and w[0] == 0.0 and w[1] == 0.0:  # at rest: the straight line, exact
+        dist = math.hypot(x1[0] - x0[0], x1[1] - x0[1])
+        return _Otg.straight_duration(dist, v, a, jerk) if dist > 0 else 0.0
     scale = _SQRT_HALF if (norm == "euclidean" and model == "inner") else 1.0
     total, start = 0.0, x0
     speed = math.hypot(w[0], w[1])

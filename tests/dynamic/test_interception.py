@@ -78,11 +78,22 @@ def test_moving_margins_bracket_and_reduce_to_rest():
     assert np.any(inner > 0) and np.any(outer < 0)
 
 
+def test_a_jerk_bound_only_shrinks_the_margin():
+    game = kpdyn.Game(kpdyn.regular_polygon(5), 1, 0.4, capture_radius=0.05)
+    lane = game.layout.lanes[0]
+    pts = np.random.default_rng(3).uniform(-1, 1, (200, 2))
+    free = lane_margin_from_rest(game, Limits(1.0), lane, pts)
+    for j in (3.0, 30.0, 3e4):
+        jerk = lane_margin_from_rest(game, Limits(1.0, max_jerk=j), lane, pts)
+        assert np.all(jerk <= free + 1e-9)
+    assert np.allclose(lane_margin_from_rest(game, Limits(1.0, max_jerk=1e7), lane, pts), free, atol=1e-5)
+
+
 def test_bad_input():
     game = kpdyn.Game(kpdyn.regular_polygon(5), 1, 0.4)
     lane = game.layout.lanes[0]
-    with pytest.raises(ValueError, match="max_jerk"):
-        lane_margin_from_rest(game, Limits(1.0, max_jerk=3.0), lane, [0, 0])
+    with pytest.raises(ValueError, match="max_jerk"):  # its brake-then-go model has no jerk
+        moving_lane_margins(game, Limits(1.0, max_jerk=3.0), lane, [[0, 0]], [[0.1, 0.0]])
     with pytest.raises(ValueError, match="points"):
         lane_margin_from_rest(game, Limits(1.0), lane, [0, 0, 0])
     with pytest.raises(ValueError, match="velocities"):

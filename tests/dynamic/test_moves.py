@@ -1,6 +1,6 @@
 import numpy as np
 import pytest
-from hypothesis import given, strategies as st
+from hypothesis import example, given, strategies as st
 
 import kpdyn
 from kpdyn.dynamic.limits import Limits
@@ -24,6 +24,7 @@ def test_rest_to_rest_is_the_slowest_pursuers_closed_form():
 
 
 @given(st.lists(st.floats(-0.35, 0.35), min_size=4, max_size=4), st.floats(0.3, 20.0))
+@example([0.0, 0.0, 0.0, 0.25], 1.0)  # one pursuer at rest: its straight line, not the box
 def test_moving_start_inner_time_is_bracketed_and_feasible(w, a):
     lim = Limits(a)
     w = np.array(w).reshape(2, 2)
