@@ -35,12 +35,12 @@ def batches(study: Study, keys) -> list[list[tuple]]:
     return out
 
 
-def _limits(a: float):
+def _limits(a: float, jerk: float | None = None):
     if math.isinf(a):
         return None
     from ..dynamic.limits import Limits
 
-    return Limits(a)
+    return Limits(a, jerk)
 
 
 def cell_game(study: Study, key):
@@ -50,7 +50,7 @@ def cell_game(study: Study, key):
     _, l, m, s, a = key
     game = Game(study.layouts[l], study.pursuers[m], study.speeds[s] * study.evader_speed, study.evader_speed,
                 study.capture_radius)
-    return game, _limits(study.accelerations[a])
+    return game, _limits(study.accelerations[a], study.jerk)
 
 
 def _verdict(study: Study, key, certificates) -> dict:
@@ -75,7 +75,7 @@ def _bracket(study: Study, key, certificates=None) -> dict:
 
     _, l, m, a = key
     t = time.perf_counter()
-    b = critical_speed(study.layouts[l], study.pursuers[m], limits=_limits(study.accelerations[a]), tol=study.tol,
+    b = critical_speed(study.layouts[l], study.pursuers[m], limits=_limits(study.accelerations[a], study.jerk), tol=study.tol,
                        capture_radius=study.capture_radius, evader_speed=study.evader_speed)
     return {"key": list(key), "low": b.low, "high": b.high, "seconds": time.perf_counter() - t,
             "probes": len(b.probes)}

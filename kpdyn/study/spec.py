@@ -13,7 +13,7 @@
     pursuers = [1, 2, 3]
     speeds = {start = 0.2, stop = 1.0, num = 20}          # speed ratios k = v_p / v_e, or a list
     accelerations = ["kinematic", 10, 30, 100, 1e3]       # or {start, stop, num} (log spaced)
-    jerk = 50.0                                          # optional: rejected, see below
+    jerk = 50.0                                          # optional: one jerk bound for every finite a
 
     [[layouts]]
     regular = 5                                          # or: points = [[x, y], ...]
@@ -71,6 +71,7 @@ class Study:
     critical_speed: bool
     batch: int
     text: str
+    jerk: float | None = None  # distance / time^3, for every finite acceleration; None: unbounded
 
     @property
     def digest(self) -> str:
@@ -262,13 +263,12 @@ def parse(text: str, *, path: Path | None = None) -> Study:
             acc.append(float(_number(where, "grid", "accelerations", a, low=0.0)))
     jerk = grid.get("jerk")
     if jerk is not None:
-        where.fail(f"grid.jerk = {jerk!r}: the dynamic verdicts model double integrators, so a jerk bound cannot be "
-                   f"swept yet (kpdyn.dynamic.verify and plan_transition take one)", "grid", "jerk")
+        jerk = float(_number(where, "grid", "jerk", jerk, low=0.0))
     for key, values in (("pursuers", pursuers), ("speeds", speeds), ("accelerations", acc)):
         if len(set(values)) != len(values):
             where.fail(f"grid.{key} has repeated values: {values!r}", "grid", key)
     return Study(name, path, output, built, tuple(int(m) for m in pursuers), tuple(float(k) for k in sorted(speeds)),
-                 tuple(sorted(acc)), float(radius), float(ve), float(tol), crit, int(batch), text)
+                 tuple(sorted(acc)), float(radius), float(ve), float(tol), crit, int(batch), text, jerk)
 
 
 def load(path) -> Study:

@@ -48,7 +48,8 @@ def test_good_study_parses():
     ("regular = 4", "hexagon = 6", "<study>:11: layouts[0]: unknown key 'hexagon'"),
     ("regular = 4", 'file = "missing.txt"', "cannot read layout file"),
     ("capture_radius = 0.02", "capture_radius = -1", "<study>:3: study.capture_radius must be >= 0"),
-    ('accelerations = ["kinematic", 10, 1e4]', 'accelerations = ["kinematic", 10]\njerk = 3.0', "grid.jerk = 3.0"),
+    ('accelerations = ["kinematic", 10, 1e4]', 'accelerations = ["kinematic", 10]\njerk = -3.0', "grid.jerk must be > 0"),
+    ('accelerations = ["kinematic", 10, 1e4]', 'accelerations = ["kinematic", 10]\njerk = "fast"', "grid.jerk must be a"),
     ("[grid]", "[grids]", "unknown table 'grids'"),
 ])
 def test_bad_study_names_key_value_and_line(old, new, needle):
@@ -56,6 +57,16 @@ def test_bad_study_names_key_value_and_line(old, new, needle):
     with pytest.raises(StudyError) as info:
         parse(GOOD.replace(old, new, 1))
     assert needle in str(info.value)
+
+
+def test_a_jerk_bound_reaches_every_dynamic_cell():
+    from kpdyn.study.cells import cell_game
+
+    study = parse(GOOD.replace('accelerations = ["kinematic", 10, 1e4]', 'accelerations = ["kinematic", 10]\njerk = 3.0'))
+    assert study.jerk == 3.0
+    _, limits = cell_game(study, ("verdict", 0, 0, 0, 0))
+    assert limits.max_acceleration == 10.0 and limits.max_jerk == 3.0
+    assert cell_game(study, ("verdict", 0, 0, 0, 1))[1] is None  # the kinematic row
 
 
 def test_bad_study_file_exits_2_before_any_work(tmp_path):
