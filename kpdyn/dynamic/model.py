@@ -61,7 +61,8 @@ def _shrunk(ls: LaneSet, by: float) -> LaneSet:
 
 
 class DynamicModel:
-    """`lanes`, `reach` and `closes_in` of the synthesis for double integrators (see module doc).
+    """`lanes`, `reach` and `closes_in` of the synthesis for acceleration-bounded pursuers, optionally
+    jerk-limited (see module doc).
 
     `creep`: the speed cap of repositions and close-ins (distance / time; None: full speed);
     `caps` records it, with the game's speed and the acceleration, on the strategy.
