@@ -1,4 +1,4 @@
-"""The `kpdyn` command line: `solve`, `check`, `critical-speed`, `verify`, `curve`, `sweep` and `plot`."""
+"""The `kpdyn` command line: `solve`, `check`, `critical-speed`, `verify`, `curve`, `regions`, `sweep` and `plot`."""
 
 from __future__ import annotations
 
@@ -72,6 +72,21 @@ def _parser() -> argparse.ArgumentParser:
     k = sub.add_parser("curve", parents=[common, evader], help="dynamic critical speed over accelerations")
     k.add_argument("--accelerations", required=True, help="comma-separated list, e.g. 10,30,100,1e3")
     k.add_argument("--tol", type=float, default=1e-3, help="bracket resolution (default 1e-3)")
+    r = sub.add_parser("regions", parents=[common, evader],
+                       help="trace the win-region boundaries k_low(a) and k_high(a) over accelerations")
+    r.add_argument("--accelerations", required=True,
+                   help="a range A:B (rows spaced geometrically) or a comma-separated list of rows, e.g. 0.25:1000")
+    r.add_argument("--rows", type=int, default=5, help="rows traced first over a range (default 5)")
+    r.add_argument("--tol", type=float, default=0.01, help="resolution of each boundary in k (default 0.01)")
+    r.add_argument("--width", type=float, default=0.05,
+                   help="insert rows until neighbouring boundaries differ by at most this in k (default 0.05)")
+    r.add_argument("--max-rows", type=int, default=12, help="most rows in all (default 12)")
+    r.add_argument("--budget", type=float, default=None, help="stop inserting rows after this many seconds")
+    r.add_argument("--k-max", type=float, default=2.0, help="largest speed ratio searched (default 2)")
+    r.add_argument("--no-dynamic-evader", action="store_true",
+                   help="evader certificates from the kinematic game only (no position-velocity grid)")
+    r.add_argument("--out", default=None, help="write the trace (netCDF) and its certificates beside it")
+    r.add_argument("--plot", default=None, help="write the win-region map (.png, .pdf or .svg)")
     w = sub.add_parser("sweep", help="run a study file (TOML) and write its results (netCDF)")
     w.add_argument("study", help="the study file")
     w.add_argument("--scheduler", default=None, help="address of an existing dask.distributed scheduler")
@@ -140,6 +155,55 @@ def _limits(args):
     return Limits(args.max_acceleration, getattr(args, "max_jerk", None))
 
 
+def _acceleration_range(text: str) -> list[float]:
+    """`A:B` (a range) or a comma-separated list."""
+    if ":" not in text:
+        return _accelerations(text)
+    parts = text.split(":")
+    try:
+        values = [float(x) for x in parts]
+    except ValueError:
+        values = []
+    if len(values) != 2:
+        raise InvalidInputError(f"--accelerations must be a range A:B or comma-separated numbers, got {text!r}")
+    return values
+
+
+def _regions_command(args, layout) -> int:
+    from pathlib import Path
+
+    from .regions import RegionsProblem, trace_regions
+    from .regions.dataset import save
+
+    for flag, value in (("--out", args.out), ("--plot", args.plot)):
+        suffixes = (".nc",) if flag == "--out" else (".png", ".pdf", ".svg")
+        if value is not None and Path(value).suffix.lower() not in suffixes:
+            raise InvalidInputError(f"{flag} must end in {' or '.join(suffixes)}, got {value!r}")
+    problem = RegionsProblem(layout, args.pursuers, args.capture_radius, args.evader_speed, not args.no_wait,
+                             args.method, args.evader, args.cell_size, not args.no_dynamic_evader, args.tol,
+                             args.k_max)
+    start = time.perf_counter()
+
+    def report(probe):
+        print(f"  a = {probe.acceleration:g}, k = {probe.k:.4f}: {probe.side} "
+              f"{'certified' if probe.won else 'not certified'} ({probe.seconds:.1f} s)", file=sys.stderr, flush=True)
+
+    regions = trace_regions(problem, _acceleration_range(args.accelerations), rows=args.rows, width=args.width,
+                            max_rows=args.max_rows, budget=args.budget, progress=report)
+    print(regions.table())
+    print(f"stopped: {regions.stopped}; {len(regions.probes)} probes, time: {time.perf_counter() - start:.2f} s")
+    if args.out is not None:
+        print(f"saved: {save(regions, args.out)}")
+    if args.plot is not None:
+        from .plotting.regions_map import plot_region_map
+
+        out = Path(args.plot)
+        out.parent.mkdir(parents=True, exist_ok=True)
+        plot_region_map(regions).savefig(out, dpi=130)
+        print(f"map: {out}")
+    return 0
+
+
 def _accelerations(text: str) -> list[float]:
     try:
         return [float(x) for x in text.split(",") if x.strip()]
@@ -151,7 +215,8 @@ def _accelerations(text: str) -> list[float]:
 _FLAGS = {"layout": "--layout", "pursuers": "--pursuers", "pursuer_speed": "--speed", "evader_speed": "--evader-speed",
           "capture_radius": "--capture-radius", "max_acceleration": "--max-acceleration",
           "max_jerk": "--max-jerk", "tol": "--tol", "scan": "--scan", "h": "--cell-size", "creep": "--creep",
-          "position_error": "--position-error", "reaction_delay": "--reaction-delay"}
+          "position_error": "--position-error", "reaction_delay": "--reaction-delay",
+          "width": "--width", "rows": "--rows", "max_rows": "--max-rows", "budget": "--budget", "k_max": "--k-max"}
 
 
 def _dynamic_options(args) -> dict:
@@ -207,6 +272,8 @@ def main(argv=None) -> int:
             print("every edge and hold passes" if report.ok else f"first failure: {report.first_failure}")
             return 0 if report.ok else 1
         Game(layout, args.pursuers, 1.0, args.evader_speed, args.capture_radius)  # validate early
+        if args.command == "regions":
+            return _regions_command(args, layout)
         start = time.perf_counter()
         options = dict(tol=args.tol, evader_speed=args.evader_speed, capture_radius=args.capture_radius,
                        method=args.method, evader=args.evader, h=args.cell_size, evader_waits=not args.no_wait)
