@@ -288,7 +288,7 @@ class _Tracer:
                 k = min(failed + step, self.p.k_max) if failed < self.p.k_max else math.inf
             if best is None:
                 return math.inf, None, f"no win up to k = {self.p.k_max:g}", failed
-        while best[0] - failed > tol:
+        while best[0] - failed > tol * (1 + 1e-9):  # no probe for a float rounding of tol
             k = 0.5 * (failed + best[0])
             sol = self.pursuer_probe(k, a)
             if sol is not None:
@@ -298,30 +298,27 @@ class _Tracer:
         return best[0], best[1], best[2], start_failed
 
     def evader_side(self, a: float, known, ceiling: float, failed_hint: float):
-        """`(low, certificate, source, failed)` at `a`: from `known` (`(k, certificate, source)`,
-        valid here), probe upwards with the position-velocity grid below `ceiling` (the row's
-        certified pursuer win) and `failed_hint` (a probe not certified at a smaller acceleration)."""
+        """`(low, certificate, source, failed)` at `a`, probing the position-velocity grid above
+        `known` (`(k, certificate, source)`, valid here). With an upper end, the row's certified
+        pursuer win `ceiling` or `failed_hint` (a probe not certified at a smaller acceleration),
+        bisect between them; with none, step up from `known` (doubling) until a probe fails. `failed`
+        is the least uncertified k above `low`: a probe, or that upper end (`nan`: none)."""
         low, cert, source = known
         if not self.uses_dynamic_evader(a):
             return low, cert, source, math.nan
         tol = max(self.p.tol, 0.01)
-        top = min(ceiling, self.p.k_max, failed_hint if not math.isnan(failed_hint) else math.inf)
-        failed = math.nan
+        failed = min(ceiling, failed_hint if not math.isnan(failed_hint) else math.inf)
         step = tol
-        k = low + step
-        while k < top - 1e-12:
-            c = self.evader_probe(k, a)
+        while math.isinf(failed) and low + step < self.p.k_max:
+            c = self.evader_probe(low + step, a)
             if c is None:
-                failed = k
-                break
-            low, cert, source = k, c, "probe"
-            step *= 2
-            k = min(low + step, top - tol) if low + step >= top else low + step
-            if k <= low:
-                break
-        if math.isnan(failed):
-            return low, cert, source, (top if top < math.inf else math.nan)
-        while failed - low > tol:
+                failed = low + step
+            else:
+                low, cert, source = low + step, c, "probe"
+                step *= 2
+        if math.isinf(failed):  # certified up to k_max - step: bisect the rest against k_max
+            failed = self.p.k_max
+        while failed - low > tol * (1 + 1e-9):
             k = 0.5 * (low + failed)
             c = self.evader_probe(k, a)
             if c is None:
