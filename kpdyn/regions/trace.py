@@ -299,16 +299,24 @@ class _Tracer:
 
     def evader_side(self, a: float, known, ceiling: float, failed_hint: float):
         """`(low, certificate, source, failed)` at `a`, probing the position-velocity grid above
-        `known` (`(k, certificate, source)`, valid here). With an upper end, the row's certified
-        pursuer win `ceiling` or `failed_hint` (a probe not certified at a smaller acceleration),
-        bisect between them; with none, step up from `known` (doubling) until a probe fails. `failed`
-        is the least uncertified k above `low`: a probe, or that upper end (`nan`: none)."""
+        `known` (`(k, certificate, source)`, valid here): first at `known + tol` (the grid often adds
+        nothing); then, with an upper end (the row's certified pursuer win `ceiling`, or `failed_hint`,
+        a probe not certified at a smaller acceleration), bisect up to it; with none, step up
+        (doubling) until a probe fails, then bisect. `failed` is the least uncertified k above
+        `low`: a probe, or that upper end."""
         low, cert, source = known
         if not self.uses_dynamic_evader(a):
             return low, cert, source, math.nan
         tol = max(self.p.tol, 0.01)
-        failed = min(ceiling, failed_hint if not math.isnan(failed_hint) else math.inf)
-        step = tol
+        upper = min(ceiling, failed_hint if not math.isnan(failed_hint) else math.inf, self.p.k_max)
+        if upper - low <= tol:
+            return low, cert, source, upper
+        c = self.evader_probe(low + tol, a)  # often the grid adds nothing: one probe settles it
+        if c is None:
+            return low, cert, source, low + tol
+        low, cert, source = low + tol, c, "probe"
+        failed = upper if upper < self.p.k_max else math.inf
+        step = 2 * tol
         while math.isinf(failed) and low + step < self.p.k_max:
             c = self.evader_probe(low + step, a)
             if c is None:
