@@ -14,6 +14,7 @@ import tempfile
 import time
 from pathlib import Path
 
+from kpdyn.outcome import NOT_COMPUTED
 from kpdyn.study import load, run
 
 
@@ -39,7 +40,7 @@ def main():
                 t = time.perf_counter()
                 ds = run(s, workers=workers, progress=False)
                 times.append(time.perf_counter() - t)
-            cells = int((ds["outcome"] >= 0).sum()) + int(ds["k_high"].notnull().sum())
+            cells = int((ds["outcome"] != NOT_COMPUTED).sum()) + int(ds["k_high"].notnull().sum())
             rows.append((workers, statistics.median(times), cells))
     base = rows[0][1]
     print(f"{'workers':>7} {'median s':>9} {'cells':>6} {'cells/s':>8} {'speed-up':>8}")

@@ -28,7 +28,7 @@ def play(label, n, m, certified, played, radius, accel, *, depth, samples, max_p
     game = kpdyn.Game(kpdyn.regular_polygon(n), m, certified, capture_radius=radius)
     limits = None if accel is None else Limits(accel)
     sol = kpdyn.solve(game, limits=limits)
-    if sol.outcome != "pursuers":
+    if sol.outcome != kpdyn.Outcome.PURSUERS:
         raise SystemExit(f"{label}: no certified strategy ({sol.message})")
     rows = []
     for name, evader in evaders(depth, samples):

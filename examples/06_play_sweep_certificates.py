@@ -13,6 +13,7 @@ import sys
 import time
 from pathlib import Path
 
+from kpdyn import Outcome
 from kpdyn.persistence import read
 from kpdyn.simulate import AdversarialEvader, simulate
 
@@ -31,7 +32,7 @@ def main():
     start = time.perf_counter()
     for path in files:
         sol = read(path).value
-        if sol.outcome != "pursuers" or sol.strategy is None:
+        if sol.outcome != Outcome.PURSUERS or sol.strategy is None:
             continue
         caught = 0
         for anchor in range(sol.game.layout.n):

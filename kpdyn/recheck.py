@@ -17,6 +17,7 @@ import numpy as np
 from .errors import InvalidInputError
 from .game import Game
 from .kinematic.solve import Solution
+from .outcome import Outcome
 from .persistence import Document, certificate_kind
 
 __all__ = ["Check", "RecheckReport", "recheck", "register_check", "strategy_checks", "certificate_checks",
@@ -186,20 +187,20 @@ def recheck(document: Document) -> RecheckReport:
 
 def _solution_checks(document: Document, sol: Solution) -> list[Check]:
     game = document.game
-    if sol.outcome == "evader":
+    if sol.outcome == Outcome.EVADER:
         if sol.evader_certificate is None:
             return [Check("evader certificate", False,
                           "the outcome 'evader' needs an evader certificate, there is none")]
         return _certificate_checks(game, sol.evader_certificate, sol.limits)
-    if sol.outcome == "undecided" and sol.strategy is not None and sol.check is not None and not sol.check.ok:
+    if sol.outcome == Outcome.UNDECIDED and sol.strategy is not None and sol.check is not None and not sol.check.ok:
         return [Check("outcome", True, "undecided: the strategy failed its check when solved, the file claims "
                       "no win to re-verify")]
     if sol.strategy is None:
-        if sol.outcome == "pursuers":
+        if sol.outcome == Outcome.PURSUERS:
             return [Check("strategy", False, "the outcome 'pursuers' needs a strategy, there is none")]
         return [Check("outcome", True, "undecided, without a strategy: the file claims nothing to re-verify")]
-    checks = _strategy_checks(game, document.limits, sol.strategy, sol.outcome == "pursuers")
-    if sol.outcome == "undecided" and checks[0].ok:
+    checks = _strategy_checks(game, document.limits, sol.strategy, sol.outcome == Outcome.PURSUERS)
+    if sol.outcome == Outcome.UNDECIDED and checks[0].ok:
         anchors = sorted({nd.anchor for nd in sol.strategy.nodes})
         checks.append(Check("outcome", True, f"undecided: the strategy wins from its own nodes, at anchors {anchors}"))
     return checks

@@ -20,6 +20,7 @@ from ..kinematic.evader_verdict import angular_certificate, evader_low, grid_cer
 from ..kinematic.evader_verdict import grid_speed_bound
 from .evader import dynamic_grid_certificate, uses_dynamic_grid
 from ..kinematic.solve import Solution, check_options, solve_with
+from ..outcome import Outcome
 from ..kinematic.strategy import Tolerances
 from ..layout import Layout
 from ..progress import reporter, sweeps
@@ -148,8 +149,8 @@ def solve(game: Game, limits: Limits, *, method: str = "general", tol: float = 1
             cert, note = _timed(timings, "dynamic grid certificate", report, lambda: dynamic_grid_certificate(
                 game, limits, evader, progress=sweeps(report, "dynamic grid certificate")))
         if cert is not None:
-            return Solution(game, "evader", method, None, cert, None, cert.reason, timings, limits=limits)
-        return Solution(game, "undecided", method, None, None, None,
+            return Solution(game, Outcome.EVADER, method, None, cert, None, cert.reason, timings, limits=limits)
+        return Solution(game, Outcome.UNDECIDED, method, None, None, None,
                         "capture radius 0: a pursuer that has to brake cannot reach the apex of a lane's region "
                         "in time, so no close-in can be certified; give capture_radius > 0"
                         + (f"; {note}" if note else ""), timings, limits=limits)
@@ -160,17 +161,17 @@ def solve(game: Game, limits: Limits, *, method: str = "general", tol: float = 1
                         creep, tolerates)
         _rung_timings(timings, fraction, sol)
         first = first or sol
-        if sol.outcome == "evader" or (sol.outcome == "pursuers" and fraction == 1.0):
+        if sol.outcome == Outcome.EVADER or (sol.outcome == Outcome.PURSUERS and fraction == 1.0):
             return replace(sol, game=game, stats={**sol.stats, "cruise speed": cruise.pursuer_speed},
                            timings=timings)
-        if sol.outcome == "pursuers":
+        if sol.outcome == Outcome.PURSUERS:
             note = f"; the pursuers cruise at {cruise.pursuer_speed:.6g} (checked in that game)"
             return replace(sol, game=game, message=sol.message + note,
                            stats={**sol.stats, "cruise speed": cruise.pursuer_speed}, timings=timings)
     cert, note = _timed(timings, "dynamic grid certificate", report, lambda: dynamic_grid_certificate(
         game, limits, evader, progress=sweeps(report, "dynamic grid certificate")))
     if cert is not None:
-        return Solution(game, "evader", method, first.strategy, cert, first.check, cert.reason, timings,
+        return Solution(game, Outcome.EVADER, method, first.strategy, cert, first.check, cert.reason, timings,
                         first.stats, limits)
     return replace(first, game=game, message=first.message + (f"; {note}" if note else ""), timings=timings)
 

@@ -13,6 +13,7 @@ import time
 from ..errors import InvalidInputError
 from ..game import Game
 from ..layout import Layout
+from ..outcome import Outcome
 from .evader import evader_certificate, evader_speed_bound
 from .safeset import estimate_bytes, safe_set
 from .safeset_check import check_safe_set
@@ -95,7 +96,7 @@ def grid_speed_bound(layout: Layout, pursuers: int, *, low: float, high: float, 
     while hi - lo > tol:
         k = 0.5 * (lo + hi)
         cert, message = certify(Game(layout, pursuers, k * evader_speed, evader_speed, capture_radius, evader_waits))
-        probes.append((k, "evader" if cert is not None else "undecided", message))
+        probes.append((k, Outcome.EVADER if cert is not None else Outcome.UNDECIDED, message))
         if progress is not None:
             progress(k, cert)
         if cert is not None:

@@ -38,7 +38,7 @@ class Solution:
     """
 
     game: Game
-    outcome: str
+    outcome: Outcome
     method: str
     strategy: Strategy | None
     evader_certificate: EvaderCertificate | None
@@ -65,7 +65,7 @@ class Solution:
     @property
     def success(self) -> bool:
         """True when the verdict is certified either way."""
-        return self.outcome != "undecided"
+        return self.outcome != Outcome.UNDECIDED
 
     @property
     def wins_from(self) -> tuple[int, ...]:
@@ -173,10 +173,10 @@ def solve_with(game: Game, *, method: str, tol: float, max_rounds: int, lanes=No
     with timings("evader certificate"):
         cert = angular_certificate(game, evader)
     if cert is not None:
-        return Solution(game, "evader", method, None, cert, None, cert.reason, dict(timings), limits=limits)
+        return Solution(game, Outcome.EVADER, method, None, cert, None, cert.reason, dict(timings), limits=limits)
     searchable(game.layout.n, game.pursuers)
     sol = _pursuer_side(game, method, tol, max_rounds, lanes, model, checker, limits, timings)
-    if sol.outcome == "pursuers":
+    if sol.outcome == Outcome.PURSUERS:
         return sol
     with timings("grid certificate"):
         cert, note = grid_certificate(game, evader, h=h, progress=sweeps(report, "grid certificate"))
@@ -187,7 +187,7 @@ def solve_with(game: Game, *, method: str, tol: float, max_rounds: int, lanes=No
     message = cert.reason
     if sol.strategy is not None and sol.check is not None and sol.check.ok:
         message += f"; a checked pursuer strategy without hub still wins from its own {len(sol.strategy.nodes)} nodes"
-    return Solution(game, "evader", method, sol.strategy, cert, sol.check, message, dict(timings), sol.stats,
+    return Solution(game, Outcome.EVADER, method, sol.strategy, cert, sol.check, message, dict(timings), sol.stats,
                     limits)
 
 
@@ -259,7 +259,7 @@ def _pursuer_side(game, method, tol, max_rounds, lanes, model, checker, limits, 
     stats = {"formations": len(catalog), "rounds": syn.rounds, "synthesis nodes": len(syn.nodes),
              "line searches": syn.line_searches, "group solves": cache.solves}
     if not syn.nodes:
-        return Solution(game, "undecided", method, None, None, None,
+        return Solution(game, Outcome.UNDECIDED, method, None, None, None,
                         "no formation closes in at any anchor, and no evader certificate either", dict(timings),
                         stats, limits)
     # the pursuers cap themselves at this game's speed (and the model's acceleration and creep), so
@@ -279,8 +279,8 @@ def _pursuer_side(game, method, tol, max_rounds, lanes, model, checker, limits, 
     with timings("check"):
         report = checker(game, strategy)
     if not report.ok:
-        return Solution(game, "undecided", method, strategy, None, report,
+        return Solution(game, Outcome.UNDECIDED, method, strategy, None, report,
                         f"the synthesised strategy failed its check ({len(report.violations)} violations): "
                         f"{report.violations[0]}", dict(timings), stats, limits)
-    outcome = "pursuers" if strategy.hub is not None else "undecided"
+    outcome = Outcome.PURSUERS if strategy.hub is not None else Outcome.UNDECIDED
     return Solution(game, outcome, method, strategy, None, report, message, dict(timings), stats, limits)

@@ -5,6 +5,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..outcome import NOT_COMPUTED, Outcome
+
 __all__ = ["plot_speed_curve", "plot_win_regions", "plot_speed_curves"]
 
 
@@ -106,8 +108,11 @@ def _curve_title(curve) -> str:
     return f"{game.layout.name or 'layout'}, m = {game.pursuers}, r = {game.capture_radius:g}: k* over acceleration"
 
 
-_OUTCOME_COLOURS = {-1: "#ffffff", 0: "#d7301f", 1: "#bdbdbd", 2: "#31a354"}
-_OUTCOME_NAMES = {-1: "not computed", 0: "evader wins", 1: "undecided", 2: "pursuers win"}
+# colour and legend entry by stored outcome code, in legend order
+_OUTCOME_COLOURS = {Outcome.PURSUERS.code: "#31a354", Outcome.UNDECIDED.code: "#bdbdbd", Outcome.EVADER.code: "#d7301f",
+                    NOT_COMPUTED: "#ffffff"}
+_OUTCOME_NAMES = {Outcome.PURSUERS.code: "pursuers win", Outcome.UNDECIDED.code: "undecided",
+                  Outcome.EVADER.code: "evader wins", NOT_COMPUTED: "not computed"}
 
 
 def _panels(ds, ax):
@@ -196,7 +201,7 @@ def plot_win_regions(ds, ax=None):
                 a.set_xlabel("a L / v_e^2 (L: shortest lane)", fontsize=8)
     present = set(np.unique(ds["outcome"].values).tolist())
     handles = [Patch(fc=_OUTCOME_COLOURS[c], ec="0.5", lw=0.5, label=_OUTCOME_NAMES[c])
-               for c in (2, 1, 0, -1) if c in present]
+               for c in _OUTCOME_NAMES if c in present]
     if sources:
         what = {"bisection": "k_high: bisected critical speed (pursuers win from every start)",
                 "speed grid": "k_high: least grid speed with a certified pursuer win"}

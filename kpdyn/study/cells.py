@@ -13,9 +13,7 @@ import time
 
 from .spec import Study
 
-__all__ = ["cells", "batches", "cell_game", "evaluate_batch", "OUTCOME_CODES"]
-
-OUTCOME_CODES = {"evader": 0, "undecided": 1, "pursuers": 2}
+__all__ = ["cells", "batches", "cell_game", "evaluate_batch"]
 
 
 def cells(study: Study) -> list[tuple]:

@@ -21,6 +21,7 @@ from dataclasses import dataclass
 from typing import Callable
 
 from ..errors import KpdynError
+from ..outcome import Outcome
 from .cells import cell_game
 from .certificates import cell_file, read
 from .spec import Study
@@ -79,7 +80,7 @@ def _describe(study: Study, key) -> str:
             f"a={study.accelerations[a]:g}; {cell_file(key)})")
 
 
-def _carried(study: Study, record: dict, outcome: str, source) -> dict:
+def _carried(study: Study, record: dict, outcome: Outcome, source) -> dict:
     _, _, _, s, a = source
     return {**record, "outcome": outcome, "carried_from": list(source),
             "message": f"carried from cell (k={study.speeds[s]:g}, a={study.accelerations[a]:g}), re-checked here"}
@@ -105,7 +106,7 @@ def close(study: Study, records: dict, load: Callable | None = None) -> Closure:
     verdicts = sorted(k for k in records if k[0] == "verdict")
     wins, losses = {}, {}  # sources by (layout, pursuers)
     for k in verdicts:
-        side = {"pursuers": wins, "evader": losses}.get(records[k]["outcome"])
+        side = {Outcome.PURSUERS: wins, Outcome.EVADER: losses}.get(records[k]["outcome"])
         if side is not None and "certificate" in records[k]:
             side.setdefault(k[1:3], []).append(k)
 
@@ -121,18 +122,18 @@ def close(study: Study, records: dict, load: Callable | None = None) -> Closure:
     out, carried = dict(records), []
     for key in verdicts:
         _, l, m, s, a = key
-        own = records[key]["outcome"]
+        own = records[key]["outcome"]  # an Outcome, or its value when read from a journal
         win = lose = None
-        if own != "pursuers":
+        if own != Outcome.PURSUERS:
             below = [q for q in wins.get((l, m), ()) if q[3] <= s and q[4] <= a and q != key]
             win = first_holding(key, below, _pursuers_hold)
-        if own != "evader":
+        if own != Outcome.EVADER:
             above = [q for q in losses.get((l, m), ()) if q[3] >= s and q[4] >= a and q != key]
             lose = first_holding(key, above, _evader_holds)
-        if own == "evader" and win is not None:
+        if own == Outcome.EVADER and win is not None:
             raise ContradictionError(f"the pursuer win of {_describe(study, win)} re-checks in {_describe(study, key)}, "
                                      f"which has an evader certificate: one of the two is unsound")
-        if own == "pursuers" and lose is not None:
+        if own == Outcome.PURSUERS and lose is not None:
             raise ContradictionError(f"the evader certificate of {_describe(study, lose)} re-checks in "
                                      f"{_describe(study, key)}, which is a pursuer win: one of the two is unsound")
         if win is not None and lose is not None:
@@ -140,6 +141,7 @@ def close(study: Study, records: dict, load: Callable | None = None) -> Closure:
                                      f"{_describe(study, win)} and an evader win carried from "
                                      f"{_describe(study, lose)}: one of the two certificates is unsound")
         if win is not None or lose is not None:
-            out[key] = _carried(study, records[key], "pursuers" if win is not None else "evader", win or lose)
+            out[key] = _carried(study, records[key], Outcome.PURSUERS if win is not None else Outcome.EVADER,
+                                  win or lose)
             carried.append(key)
     return Closure(out, tuple(carried), tuple(unreadable))

@@ -9,7 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .cells import OUTCOME_CODES
+from ..outcome import NOT_COMPUTED, Outcome
 from .spec import Study
 
 __all__ = ["Journal", "to_dataset", "write_dataset", "open_results", "journal_path"]
@@ -84,7 +84,7 @@ def to_dataset(study: Study, records: dict):
     from .. import __version__
 
     nl, nm, ns, na = study.shape
-    outcome = np.full((nl, nm, ns, na), -1, dtype=np.int8)
+    outcome = np.full((nl, nm, ns, na), NOT_COMPUTED, dtype=np.int8)
     seconds = np.full((nl, nm, ns, na), np.nan)
     message = np.full((nl, nm, ns, na), "", dtype=object)
     carried = np.zeros((nl, nm, ns, na), dtype=bool)
@@ -93,7 +93,7 @@ def to_dataset(study: Study, records: dict):
     for key, r in records.items():
         if key[0] == "verdict":
             _, l, m, s, a = key
-            outcome[l, m, s, a] = OUTCOME_CODES[r["outcome"]]
+            outcome[l, m, s, a] = Outcome(r["outcome"]).code
             seconds[l, m, s, a], message[l, m, s, a] = r["seconds"], r["message"]
             carried[l, m, s, a] = "carried_from" in r
         else:
@@ -103,19 +103,20 @@ def to_dataset(study: Study, records: dict):
     # brackets read off the grid: every verdict is certified, so the least speed the pursuers win
     # at bounds k* from above, the largest the evader wins at bounds it from below
     speeds = np.asarray(study.speeds)[None, None, :, None]
-    grid_high = np.where(outcome == OUTCOME_CODES["pursuers"], speeds, np.inf).min(axis=2)
-    grid_low = np.where(outcome == OUTCOME_CODES["evader"], speeds, 0.0).max(axis=2)
+    grid_high = np.where(outcome == Outcome.PURSUERS.code, speeds, np.inf).min(axis=2)
+    grid_low = np.where(outcome == Outcome.EVADER.code, speeds, 0.0).max(axis=2)
     n_max = max(lay.n for lay in study.layouts)
     anchors = np.full((nl, n_max, 2), np.nan)
     for i, lay in enumerate(study.layouts):
         anchors[i, :lay.n] = lay.anchors
     dims4, dims3 = ("layout", "pursuers", "speed", "acceleration"), ("layout", "pursuers", "acceleration")
-    codes = sorted(OUTCOME_CODES.items(), key=lambda kv: kv[1])
+    codes = [NOT_COMPUTED] + sorted(o.code for o in Outcome)
     ds = xr.Dataset(
         {
-            "outcome": (dims4, outcome, {"long_name": "verdict", "flag_values": np.array([-1] + [c for _, c in codes],
-                                                                                          dtype=np.int8),
-                                         "flag_meanings": "not_computed " + " ".join(k for k, _ in codes)}),
+            "outcome": (dims4, outcome, {"long_name": "verdict",
+                                         "flag_values": np.array(codes, dtype=np.int8),
+                                         "flag_meanings": " ".join("not_computed" if c == NOT_COMPUTED
+                                                                   else Outcome.from_code(c).value for c in codes)}),
             "solve_seconds": (dims4, seconds, {"units": "s"}),
             "message": (dims4, message.astype(str)),
             "carried": (dims4, carried, {"long_name": "verdict carried from a monotone neighbour and re-checked in "

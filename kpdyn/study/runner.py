@@ -7,6 +7,7 @@ import sys
 import time
 
 from ..errors import KpdynError
+from ..outcome import NOT_COMPUTED
 from .cells import batches, cells, evaluate_batch
 from .certificates import prepare
 from .monotone import close
@@ -126,7 +127,7 @@ def _complete(study: Study):
         ds = open_results(study.output)
     except (KpdynError, OSError, ValueError):
         return None
-    if ds.attrs.get("study_digest") != study.digest or int((ds["outcome"] < 0).sum()):
+    if ds.attrs.get("study_digest") != study.digest or int((ds["outcome"] == NOT_COMPUTED).sum()):
         return None
     if study.critical_speed and int(ds["k_high"].isnull().sum()):
         return None
