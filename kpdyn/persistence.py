@@ -31,7 +31,7 @@ from .kinematic.checker import CheckReport
 from .kinematic.solve import METHODS, OUTCOMES, Solution
 from .kinematic.strategy import Caps, Strategy, StrategyNode, Tolerances
 from .layout import Layout
-from .validation import positive, pursuer_points
+from .validation import positive, pursuer_points, require_game, require_limits
 
 __all__ = ["FORMAT", "VERSION", "KINDS", "Document", "save", "load", "read", "dumps", "loads",
            "register_certificate", "certificate_kind", "field", "encode_array", "decode_array", "encode_bits",
@@ -132,13 +132,8 @@ def dumps(obj, *, game: Game | None = None, limits=None, cruise_speed: float | N
         kind = "strategy" if isinstance(obj, Strategy) else "evader-certificate"
         if kind == "evader-certificate":
             certificate_kind(obj)  # a clear error for an unknown type
-        if not isinstance(game, Game):
-            raise InvalidInputError(f"game must be the kpdyn.Game the {kind} certifies, got {type(game).__name__}")
-    if limits is not None:
-        from .dynamic.limits import Limits
-
-        if not isinstance(limits, Limits):
-            raise InvalidInputError(f"limits must be a kpdyn.dynamic.Limits or None, got {type(limits).__name__}")
+        require_game(game, what=f"the kpdyn.Game the {kind} certifies")
+    require_limits(limits, optional=True)
     if cruise_speed is not None:
         cruise_speed = positive("cruise_speed", cruise_speed)
     strategy = obj.strategy if kind == "solution" else obj if kind == "strategy" else None

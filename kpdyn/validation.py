@@ -9,7 +9,8 @@ import numpy as np
 
 from .errors import InvalidInputError
 
-__all__ = ["number", "positive", "fraction", "count", "pursuer_points", "pursuer_count", "searchable", "MAX_ANCHORS"]
+__all__ = ["number", "positive", "fraction", "count", "pursuer_points", "pursuer_count", "searchable", "require_game",
+           "require_limits", "MAX_ANCHORS"]
 
 
 def number(name: str, value) -> float:
@@ -60,6 +61,27 @@ def pursuer_points(name: str, value, m: int) -> np.ndarray:
         j = int(np.argwhere(~np.isfinite(a))[0][0])
         raise InvalidInputError(f"{name}[{j}] is not finite: {a[j].tolist()}")
     return a
+
+
+def require_game(value, name: str = "game", *, what: str = "a kpdyn.Game"):
+    """`value` if it is a `kpdyn.Game`; else an error saying `{name} must be {what}`."""
+    from .game import Game  # game.py uses this module
+
+    if not isinstance(value, Game):
+        raise InvalidInputError(f"{name} must be {what}, got {type(value).__name__}")
+    return value
+
+
+def require_limits(value, name: str = "limits", *, optional: bool = False):
+    """`value` if it is a `kpdyn.dynamic.Limits` (or None, with `optional`: the kinematic game)."""
+    from .dynamic.limits import Limits  # limits.py uses this module
+
+    if optional and value is None:
+        return None
+    if not isinstance(value, Limits):
+        raise InvalidInputError(f"{name} must be a kpdyn.dynamic.Limits{' or None' if optional else ''}, "
+                                f"got {type(value).__name__}")
+    return value
 
 
 # The pursuer side of `solve` (formations, synthesis) cannot use more pursuers than lanes: a

@@ -7,9 +7,7 @@ import math
 import numpy as np
 
 from ..errors import InvalidInputError
-from ..game import Game
-from ..validation import positive, pursuer_points
-from .limits import Limits
+from ..validation import positive, pursuer_points, require_game, require_limits
 from .trajectory import Trajectory
 
 def _cross(u, w):
@@ -47,10 +45,8 @@ def _polygon(name, value):
 def _validate(starts, targets, game, limits, start_velocities, duration, separation, keep_inside,
               intervals, warm_start, tolerance):
     """Checked arrays `(x0, y, w, T, s, polygons, intervals)`; `tolerance`: slack on the start speed."""
-    if not isinstance(game, Game):
-        raise InvalidInputError(f"game must be a kpdyn.Game, got {type(game).__name__}")
-    if not isinstance(limits, Limits):
-        raise InvalidInputError(f"limits must be a kpdyn.dynamic.Limits, got {type(limits).__name__}")
+    require_game(game)
+    require_limits(limits)
     m, v = game.pursuers, game.pursuer_speed
     x0, y = pursuer_points("starts", starts, m), pursuer_points("targets", targets, m)
     w = np.zeros((m, 2)) if start_velocities is None else pursuer_points("start_velocities", start_velocities, m)

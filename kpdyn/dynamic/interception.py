@@ -36,6 +36,7 @@ from ..errors import InvalidInputError
 from ..game import Game
 from ..kinematic.regions import LaneSet, lane_set, margins
 from ..layout import Lane
+from ..validation import require_game, require_limits
 from .limits import Limits
 from .motion_models import DoubleIntegrator, model_for
 
@@ -43,10 +44,8 @@ __all__ = ["lane_margin_from_rest", "moving_lane_margins", "inner_lanes", "maxim
 
 
 def _check(game: Game, limits: Limits, jerk: bool = False):
-    if not isinstance(game, Game):
-        raise InvalidInputError(f"game must be a kpdyn.Game, got {type(game).__name__}")
-    if not isinstance(limits, Limits):
-        raise InvalidInputError(f"limits must be a kpdyn.dynamic.Limits, got {type(limits).__name__}")
+    require_game(game)
+    require_limits(limits)
     if limits.max_jerk is not None and not jerk:
         raise InvalidInputError(f"interception regions model double integrators: limits.max_jerk must be "
                                 f"None, got {limits.max_jerk!r}")

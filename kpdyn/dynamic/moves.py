@@ -25,7 +25,7 @@ import numpy as np
 
 from ..errors import InvalidInputError
 from ..game import Game
-from ..validation import positive, pursuer_points
+from ..validation import positive, pursuer_points, require_game, require_limits
 from .limits import Limits
 from .trajectory import Trajectory
 
@@ -38,10 +38,8 @@ _INF = float("inf")
 
 
 def _validate(starts, targets, game, limits, start_velocities, duration):
-    if not isinstance(game, Game):
-        raise InvalidInputError(f"game must be a kpdyn.Game, got {type(game).__name__}")
-    if not isinstance(limits, Limits):
-        raise InvalidInputError(f"limits must be a kpdyn.dynamic.Limits, got {type(limits).__name__}")
+    require_game(game)
+    require_limits(limits)
     m = game.pursuers
     x0, x1 = pursuer_points("starts", starts, m), pursuer_points("targets", targets, m)
     w = np.zeros((m, 2)) if start_velocities is None else pursuer_points("start_velocities", start_velocities, m)

@@ -19,7 +19,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import InvalidInputError
-from ..validation import positive
+from ..validation import positive, require_limits
 from .limits import Limits
 from .motion_models import DoubleIntegrator
 
@@ -40,12 +40,6 @@ def _nonnegative(name: str, values) -> np.ndarray:
         bad = x[~(np.isfinite(x) & (x >= 0))].ravel()[:1] if x.ndim else x
         raise InvalidInputError(f"{name} must be finite and >= 0, got {float(np.ravel(bad)[0])!r}")
     return x
-
-
-def _limits(limits) -> Limits:
-    if not isinstance(limits, Limits):
-        raise InvalidInputError(f"limits must be a kpdyn.dynamic.Limits, got {type(limits).__name__}")
-    return limits
 
 
 def _ruckig_rest_to_rest(d: float, v: float, a: float, j: float) -> float:
@@ -78,7 +72,7 @@ def _ruckig_ramp(v0: float, v1: float, vmax: float, a: float, j: float):
 
 def rest_to_rest_time(distance, speed, limits: Limits):
     """Least time (time units) to move `distance` from rest to rest; vectorised over `distance`."""
-    d, v, lim = _nonnegative("distance", distance), _speed(speed), _limits(limits)
+    d, v, lim = _nonnegative("distance", distance), _speed(speed), require_limits(limits)
     a = lim.max_acceleration
     if lim.max_jerk is None:
         return DoubleIntegrator(v, a).rest_to_rest_time(d)
@@ -88,7 +82,7 @@ def rest_to_rest_time(distance, speed, limits: Limits):
 
 def rest_to_rest_distance(time, speed, limits: Limits):
     """Longest distance (distance units) coverable from rest to rest within `time`; vectorised."""
-    T, v, lim = _nonnegative("time", time), _speed(speed), _limits(limits)
+    T, v, lim = _nonnegative("time", time), _speed(speed), require_limits(limits)
     a = lim.max_acceleration
     if lim.max_jerk is None:
         return DoubleIntegrator(v, a).rest_to_rest_distance(T)
@@ -110,7 +104,7 @@ def reach_distance(time, speed, limits: Limits):
     With a jerk bound: the position of Ruckig's time-optimal ramp from rest to full speed, which
     keeps velocity pointwise maximal, then coasting.
     """
-    T, v, lim = _nonnegative("time", time), _speed(speed), _limits(limits)
+    T, v, lim = _nonnegative("time", time), _speed(speed), require_limits(limits)
     a = lim.max_acceleration
     if lim.max_jerk is None:
         return DoubleIntegrator(v, a).reach(T)
@@ -123,7 +117,7 @@ def reach_distance(time, speed, limits: Limits):
 
 def stopping_time(speed, limits: Limits) -> float:
     """Least time (time units) to brake from `speed` to rest (zero initial acceleration)."""
-    v, lim = _speed(speed), _limits(limits)
+    v, lim = _speed(speed), require_limits(limits)
     if lim.max_jerk is None:
         return v / lim.max_acceleration
     return float(_ruckig_ramp(v, 0.0, v, lim.max_acceleration, lim.max_jerk).duration)
@@ -131,7 +125,7 @@ def stopping_time(speed, limits: Limits) -> float:
 
 def stopping_distance(speed, limits: Limits) -> float:
     """Distance (distance units) covered while braking from `speed` to rest as fast as possible."""
-    v, lim = _speed(speed), _limits(limits)
+    v, lim = _speed(speed), require_limits(limits)
     if lim.max_jerk is None:
         return 0.5 * v * v / lim.max_acceleration
     tr = _ruckig_ramp(v, 0.0, v, lim.max_acceleration, lim.max_jerk)

@@ -32,7 +32,7 @@ from ..game import Game
 from ..kinematic.grid import CellGrid
 from ..kinematic.regions import lane_set, paired_margins
 from ..kinematic.safeset import SafeSetResult, no_fixed_point, sweep_to_fixed_point
-from ..validation import count, positive
+from ..validation import count, positive, require_game, require_limits
 from .limits import Limits
 
 __all__ = ["DynamicSafeSetCertificate", "dynamic_safe_set", "dynamic_grids",
@@ -177,10 +177,8 @@ def dynamic_safe_set(game: Game, limits: Limits, *, hx: float = 0.05, hv: float 
     `memory_limit` bytes is refused. A certificate only if the iteration converged and some state
     is safe.
     """
-    if not isinstance(game, Game):
-        raise InvalidInputError(f"game must be a kpdyn.Game, got {type(game).__name__}")
-    if not isinstance(limits, Limits):
-        raise InvalidInputError(f"limits must be a kpdyn.dynamic.Limits, got {type(limits).__name__}")
+    require_game(game)
+    require_limits(limits)
     if game.pursuers != 1:
         raise InvalidInputError(f"pursuers must be 1 for a dynamic grid certificate, got {game.pursuers}")
     if limits.norm != "euclidean":

@@ -24,18 +24,12 @@ from ..outcome import Outcome
 from ..kinematic.strategy import Tolerances
 from ..layout import Layout
 from ..progress import reporter, sweeps
-from ..validation import number
+from ..validation import number, require_game, require_limits
 from .checker import check_strategy
 from .limits import Limits
 from .model import DynamicModel
 
 __all__ = ["solve", "critical_speed"]
-
-
-def _limits(limits) -> Limits:
-    if not isinstance(limits, Limits):
-        raise InvalidInputError(f"limits must be a kpdyn.dynamic.Limits, got {type(limits).__name__}")
-    return limits
 
 
 def _euclidean(limits: Limits) -> Limits:
@@ -130,9 +124,8 @@ def solve(game: Game, limits: Limits, *, method: str = "general", tol: float = 1
     `progress` as in `kpdyn.kinematic.solve`; `solution.timings` holds every phase, those of a
     slower cruise rung prefixed `cruise 0.9: `.
     """
-    if not isinstance(game, Game):
-        raise InvalidInputError(f"game must be a kpdyn.Game, got {type(game).__name__}")
-    limits = _limits(limits)
+    require_game(game)
+    limits = require_limits(limits)
     ladder = _ladder(cruise_ladder)
     creep = _creep(creep)
     tolerates = Tolerances(position_error, reaction_delay)
@@ -204,7 +197,7 @@ def critical_speed(layout: Layout, pursuers: int, limits: Limits, *, tol: float 
     pursuers) or, for one pursuer where inertia matters (`kpdyn.dynamic.evader`), the largest speed
     ratio with a checked position-velocity safe set, bisected to `max(tol, 0.01)` up to `k_max`.
     """
-    limits = _limits(limits)
+    limits = require_limits(limits)
     ladder = _ladder(cruise_ladder)
     creep = _creep(creep)
     Tolerances(position_error, reaction_delay)  # validated before any work

@@ -27,6 +27,7 @@ from ..errors import InvalidInputError
 from ..game import Game
 from ..kinematic.regions import margins
 from ..kinematic.strategy import Strategy
+from ..validation import require_game, require_limits
 from .interception import inner_lanes, lane_margin_from_rest
 from .limits import Limits
 from .model import walk_points
@@ -103,10 +104,8 @@ def _peak(d: float, v: float, a: float) -> float:
 
 def verify(game: Game, limits: Limits, strategy) -> VerifyReport:
     """Check every edge and held lane of `strategy` (a kinematic `Strategy`) under `limits`."""
-    if not isinstance(game, Game):
-        raise InvalidInputError(f"game must be a kpdyn.Game, got {type(game).__name__}")
-    if not isinstance(limits, Limits):
-        raise InvalidInputError(f"limits must be a kpdyn.dynamic.Limits, got {type(limits).__name__}")
+    require_game(game)
+    require_limits(limits)
     if not isinstance(strategy, Strategy):
         raise InvalidInputError(f"strategy must be a kpdyn Strategy (e.g. kpdyn.solve(game).strategy), got "
                                 f"{type(strategy).__name__}")

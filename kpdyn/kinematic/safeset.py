@@ -29,7 +29,7 @@ from scipy import ndimage
 
 from ..errors import InvalidInputError
 from ..game import Game
-from ..validation import count
+from ..validation import count, require_game
 from .grid import CellGrid, cell_grid
 from .regions import lane_set, paired_margins
 
@@ -104,8 +104,7 @@ def estimate_bytes(game: Game, h: float) -> int:
 
 
 def _check_inputs(game, h, max_iterations, memory_limit):
-    if not isinstance(game, Game):
-        raise InvalidInputError(f"game must be a kpdyn.Game, got {type(game).__name__}")
+    require_game(game)
     if game.pursuers > MAX_GRID_PURSUERS:
         raise InvalidInputError(f"pursuers must be <= {MAX_GRID_PURSUERS} for a grid certificate "
                                 f"(the state space grows as cells^m), got {game.pursuers}")

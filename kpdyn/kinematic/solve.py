@@ -10,7 +10,7 @@ from ..errors import InvalidInputError
 from ..game import Game
 from ..outcome import Outcome
 from ..progress import reporter, sweeps
-from ..validation import count, fraction, positive, pursuer_count, searchable
+from ..validation import count, fraction, positive, pursuer_count, require_game, searchable
 from .catalog import centre, formation_catalog
 from .checker import CheckReport, check_strategy
 from .evader import EvaderCertificate
@@ -153,8 +153,7 @@ def solve(game: Game, *, method: str = "general", tol: float = 1e-9, max_rounds:
     game, a pursuer-strategy search only for `n <= 64` anchors (`n <= 32` with `m >= 2`: the
     partition search's margin arrays outgrow 2 GiB), see `kpdyn.validation.searchable`.
     """
-    if not isinstance(game, Game):
-        raise InvalidInputError(f"game must be a kpdyn.Game, got {type(game).__name__}")
+    require_game(game)
     return solve_with(game, method=method, tol=tol, max_rounds=max_rounds, evader=evader, h=h, progress=progress)
 
 

@@ -10,6 +10,7 @@ from ..errors import InvalidInputError
 from ..game import Game
 from ..dynamic.limits import Limits
 from ..kinematic.strategy import Strategy
+from ..validation import require_game, require_limits
 from .engine import Action, Engine, RestPhase
 from .evaders import Evader, RestView
 from .motion import Ball, LegKind
@@ -25,8 +26,7 @@ _LEG_EVENT = {LegKind.REPOSITION: EventKind.REPOSITION, LegKind.CLOSE_IN: EventK
 
 
 def _check(game, strategy, evader, start_anchor, start_positions, limits, max_passes, tol):
-    if not isinstance(game, Game):
-        raise InvalidInputError(f"game must be a kpdyn.Game, got {type(game).__name__}")
+    require_game(game)
     if not isinstance(strategy, Strategy):
         raise InvalidInputError(f"strategy must be a kpdyn Strategy, got {type(strategy).__name__}")
     if not isinstance(evader, Evader):
@@ -44,9 +44,7 @@ def _check(game, strategy, evader, start_anchor, start_positions, limits, max_pa
         x = np.asarray(start_positions, dtype=float)
         if x.shape != (m, 2) or not np.isfinite(x).all():
             raise InvalidInputError(f"start_positions must be a finite ({m}, 2) array, got shape {x.shape}")
-    if limits is not None:
-        if not isinstance(limits, Limits):
-            raise InvalidInputError(f"limits must be a kpdyn.dynamic.Limits or None, got {type(limits).__name__}")
+    if require_limits(limits, optional=True) is not None:
         if limits.max_jerk is not None or limits.norm != "euclidean":
             raise InvalidInputError("the simulator models double integrators with a Euclidean bound: limits.max_jerk "
                                     f"must be None and limits.norm 'euclidean', got {limits.max_jerk!r}, {limits.norm!r}")
