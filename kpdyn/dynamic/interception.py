@@ -37,7 +37,7 @@ from ..game import Game
 from ..kinematic.regions import LaneSet, lane_set, margins
 from ..layout import Lane
 from ..validation import require_game, require_limits
-from .limits import Limits
+from .limits import Limits, require_motion
 from .motion_models import DoubleIntegrator, model_for
 
 __all__ = ["lane_margin_from_rest", "moving_lane_margins", "inner_lanes", "maximise_reach"]
@@ -46,9 +46,7 @@ __all__ = ["lane_margin_from_rest", "moving_lane_margins", "inner_lanes", "maxim
 def _check(game: Game, limits: Limits, jerk: bool = False):
     require_game(game)
     require_limits(limits)
-    if limits.max_jerk is not None and not jerk:
-        raise InvalidInputError(f"interception regions model double integrators: limits.max_jerk must be "
-                                f"None, got {limits.max_jerk!r}")
+    require_motion(limits, jerk=jerk, box=True, what="the interception-region model")
 
 
 def _points(name: str, values) -> np.ndarray:

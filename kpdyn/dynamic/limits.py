@@ -7,7 +7,7 @@ from dataclasses import dataclass
 from ..errors import InvalidInputError
 from ..validation import positive
 
-__all__ = ["Limits", "NORMS"]
+__all__ = ["Limits", "NORMS", "require_motion", "unsupported_motion"]
 
 NORMS = ("euclidean", "box")
 
@@ -32,3 +32,22 @@ class Limits:
             object.__setattr__(self, "max_jerk", positive("max_jerk", self.max_jerk))
         if self.norm not in NORMS:
             raise InvalidInputError(f"norm must be one of {NORMS}, got {self.norm!r}")
+
+
+def unsupported_motion(limits: Limits, *, jerk: bool, box: bool, what: str) -> str | None:
+    """Why `what` cannot take `limits`, one line naming the field and its value, or None if it can:
+    `jerk=False` refuses a jerk bound, `box=False` the box norm."""
+    if not jerk and limits.max_jerk is not None:
+        return (f"{what} models double integrators without a jerk bound: limits.max_jerk must be None, "
+                f"got {limits.max_jerk!r}")
+    if not box and limits.norm != "euclidean":
+        return f"{what} needs the Euclidean norm: limits.norm must be 'euclidean', got {limits.norm!r}"
+    return None
+
+
+def require_motion(limits: Limits, *, jerk: bool, box: bool, what: str) -> Limits:
+    """`limits`, or an `InvalidInputError` if `what` cannot take them (see `unsupported_motion`)."""
+    problem = unsupported_motion(limits, jerk=jerk, box=box, what=what)
+    if problem is not None:
+        raise InvalidInputError(problem)
+    return limits

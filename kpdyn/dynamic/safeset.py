@@ -33,7 +33,7 @@ from ..kinematic.grid import CellGrid
 from ..kinematic.regions import lane_set, paired_margins
 from ..kinematic.safeset import SafeSetResult, no_fixed_point, sweep_to_fixed_point
 from ..validation import count, positive, require_game, require_limits
-from .limits import Limits
+from .limits import Limits, require_motion
 
 __all__ = ["DynamicSafeSetCertificate", "dynamic_safe_set", "dynamic_grids",
            "estimate_dynamic_bytes"]
@@ -181,8 +181,7 @@ def dynamic_safe_set(game: Game, limits: Limits, *, hx: float = 0.05, hv: float 
     require_limits(limits)
     if game.pursuers != 1:
         raise InvalidInputError(f"pursuers must be 1 for a dynamic grid certificate, got {game.pursuers}")
-    if limits.norm != "euclidean":
-        raise InvalidInputError(f"the dynamic grid certificate uses the Euclidean norm, got limits.norm={limits.norm!r}")
+    require_motion(limits, jerk=True, box=False, what="the dynamic grid certificate")
     count("samples", samples, 8)
     count("max_iterations", max_iterations, 1)
     need = estimate_dynamic_bytes(game, hx, hv)

@@ -17,6 +17,7 @@ from scipy import ndimage
 
 from ..game import Game
 from ..kinematic.safeset_check import SafeSetCheck, hull_distance, reach_erosion
+from .limits import unsupported_motion
 
 __all__ = ["check_dynamic_safe_set"]
 
@@ -105,8 +106,11 @@ def check_dynamic_safe_set(game: Game, limits, certificate, *, tol: float = 1e-9
     a, v, r, ve = limits.max_acceleration, game.pursuer_speed, game.capture_radius, game.evader_speed
     eps = tol * game.layout.scale
     shape = (n,) + tuple(cert.positions.shape) + tuple(cert.velocities.shape)
-    if game.pursuers != 1 or limits.norm != "euclidean":
-        report("the dynamic grid certificate is for one pursuer with a Euclidean bound")
+    if game.pursuers != 1:
+        report(f"the dynamic grid certificate is for one pursuer, the game has {game.pursuers}")
+    motion = unsupported_motion(limits, jerk=True, box=False, what="the dynamic grid certificate")
+    if motion is not None:
+        report(motion)
     if cert.safe.shape != shape or cert.action.shape != shape or cert.far_safe.shape != (n,):
         report(f"arrays must have shape {shape} and ({n},)")
     if v_list:

@@ -8,7 +8,7 @@ import numpy as np
 
 from ..errors import InvalidInputError
 from ..game import Game
-from ..dynamic.limits import Limits
+from ..dynamic.limits import Limits, require_motion
 from ..kinematic.strategy import Strategy
 from ..validation import require_game, require_limits
 from .engine import Action, Engine, RestPhase
@@ -45,9 +45,7 @@ def _check(game, strategy, evader, start_anchor, start_positions, limits, max_pa
         if x.shape != (m, 2) or not np.isfinite(x).all():
             raise InvalidInputError(f"start_positions must be a finite ({m}, 2) array, got shape {x.shape}")
     if require_limits(limits, optional=True) is not None:
-        if limits.max_jerk is not None or limits.norm != "euclidean":
-            raise InvalidInputError("the simulator models double integrators with a Euclidean bound: limits.max_jerk "
-                                    f"must be None and limits.norm 'euclidean', got {limits.max_jerk!r}, {limits.norm!r}")
+        require_motion(limits, jerk=False, box=False, what="the simulator")
     if isinstance(max_passes, bool) or not isinstance(max_passes, (int, np.integer)) or max_passes < 0:
         raise InvalidInputError(f"max_passes must be an integer >= 0, got {max_passes!r}")
     if not (isinstance(tol, (int, float)) and math.isfinite(tol) and tol > 0):
