@@ -5,7 +5,10 @@
 
 Its optimum is `max_x min_l margin_l(x)` exactly (the margins are partial maxima over `u_l`).
 Solved with Clarabel (interior point); the result is re-evaluated with the closed-form margin, so
-the reported margin never depends on the solver's own accuracy claims.
+the reported margin never depends on the solver's own accuracy claims. A solve that ends neither
+`Solved` nor `AlmostSolved` (solved to reduced accuracy, which the re-evaluation makes harmless)
+gives no point: an iteration or time limit, numerical trouble or an infeasibility claim returns the
+start of the first lane instead, as a non-finite solution does, with its own closed-form margin.
 """
 
 from __future__ import annotations
@@ -68,7 +71,8 @@ def best_common_point(lanes: LaneSet, index) -> tuple[np.ndarray, float]:
     q[2] = -1.0
     cones = [clarabel.NonnegativeConeT(2 * g)] + [clarabel.SecondOrderConeT(3)] * g
     sol = clarabel.DefaultSolver(P, q, A, np.array(b), cones, _settings()).solve()
-    x = np.array(sol.x[:2], dtype=float)
-    if not np.all(np.isfinite(x)):
+    solved = sol.status in (clarabel.SolverStatus.Solved, clarabel.SolverStatus.AlmostSolved)
+    x = np.array(sol.x[:2], dtype=float) if solved else None
+    if x is None or not np.all(np.isfinite(x)):  # no solution: a fallback point, its margin computed exactly
         x = lanes.starts[index[0]].copy()
     return x, float(margins(lanes, x)[index].min())
