@@ -381,6 +381,11 @@ def _slowed(move, fastest, T):
     return move.verdict(U, T, f"free-time solution slowed down from {fastest.duration:.9g}", True)
 
 
+def _raised(m, exc):
+    """The unverified result of a CasADi call that raised."""
+    return Trajectory.failed(m, f"collocation solver raised {type(exc).__name__}: {exc}", METHOD)
+
+
 def _solve(move, T_fixed, warm):
     """One IPOPT solve (free time if `T_fixed` is None) of `move`, re-simulated."""
     x0, y, w, s, N, v, a = move.x0, move.y, move.w, move.s, move.N, move.v, move.a
@@ -399,36 +404,39 @@ def _solve(move, T_fixed, warm):
     key = (m, N, move.norm, T_fixed is None, s is not None, sides)
     try:
         blocks = _solver(key, 0)[1]
-        T0 = T_fixed if T_fixed is not None else (warm.duration if warm is not None else T_ref * N / (N - 1))
-        Xg, Vg, Ug = _guess(x0, y, w, T0, N, warm, v, a)
-        Xg, Hg = _separate(Xg, [(i, j) for i in range(m) for j in range(i + 1, m)] if pairs else [], s or 0.0)
-        free, inf, t0 = T_fixed is None, np.inf, T0 / Ts
-        guess = _pack(*([t0 * t0] if free else []), (Xg[:, 1:-1] - c) / L, Vg[:, 1:-1] * t0 * Ts / L,
-                      Ug * (t0 * Ts) ** 2 / L, Hg)
-        lbx = _pack(*([(0.5 * move.lower / Ts) ** 2] if free else []),
-                    np.full(2 * m * (3 * N - 2) + 2 * pairs * N, -inf))
-        ubx = np.full(len(lbx), inf)
-        bounds = {"dynamics": (0.0, 0.0), "speed": (-inf, 0.0), "acceleration": (-inf, 0.0),
-                  "separation": ((s or 0.0) / L, inf), "separation normal": (-inf, 1.0)}
-        for j, p in enumerate(move.polygons):
-            if p is not None:
-                bounds[f"keep_inside[{j}]"] = (-inf, np.tile((p[1] - p[0] @ c) / L, 2 * N - 1))
-        lbg = _pack(*[np.broadcast_to(bounds[name][0], size) for name, size in blocks])
-        ubg = _pack(*[np.broadcast_to(bounds[name][1], size) for name, size in blocks])
-        par = _pack(*([] if free else [1.0]), vbar, abar, (x0 - c) / L, w * Ts / L, (y - c) / L,
-                    *[p[0].ravel(order="F") for p in move.polygons if p is not None])
-        status = ""
-        for attempt in range(len(ATTEMPTS)):
+    except RuntimeError as exc:  # CasADi raises RuntimeError when it cannot build the NLP
+        return _raised(m, exc)
+    T0 = T_fixed if T_fixed is not None else (warm.duration if warm is not None else T_ref * N / (N - 1))
+    Xg, Vg, Ug = _guess(x0, y, w, T0, N, warm, v, a)
+    Xg, Hg = _separate(Xg, [(i, j) for i in range(m) for j in range(i + 1, m)] if pairs else [], s or 0.0)
+    free, inf, t0 = T_fixed is None, np.inf, T0 / Ts
+    guess = _pack(*([t0 * t0] if free else []), (Xg[:, 1:-1] - c) / L, Vg[:, 1:-1] * t0 * Ts / L,
+                  Ug * (t0 * Ts) ** 2 / L, Hg)
+    lbx = _pack(*([(0.5 * move.lower / Ts) ** 2] if free else []),
+                np.full(2 * m * (3 * N - 2) + 2 * pairs * N, -inf))
+    ubx = np.full(len(lbx), inf)
+    bounds = {"dynamics": (0.0, 0.0), "speed": (-inf, 0.0), "acceleration": (-inf, 0.0),
+              "separation": ((s or 0.0) / L, inf), "separation normal": (-inf, 1.0)}
+    for j, p in enumerate(move.polygons):
+        if p is not None:
+            bounds[f"keep_inside[{j}]"] = (-inf, np.tile((p[1] - p[0] @ c) / L, 2 * N - 1))
+    lbg = _pack(*[np.broadcast_to(bounds[name][0], size) for name, size in blocks])
+    ubg = _pack(*[np.broadcast_to(bounds[name][1], size) for name, size in blocks])
+    par = _pack(*([] if free else [1.0]), vbar, abar, (x0 - c) / L, w * Ts / L, (y - c) / L,
+                *[p[0].ravel(order="F") for p in move.polygons if p is not None])
+    status = ""
+    for attempt in range(len(ATTEMPTS)):
+        try:  # a later attempt builds its own NLP the first time
             solver = _solver(key, attempt)[0]
             sol = solver(x0=np.clip(guess, lbx, ubx), lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg, p=par)
-            stats = solver.stats()
-            status += f"{'; then ' if attempt else ''}IPOPT {ATTEMPTS[attempt]['ipopt.mu_strategy']} " \
-                      f"{stats.get('return_status')} after {stats.get('iter_count')} iterations"
-            if stats.get("success"):
-                break
-        theta, alpha = _accelerations(sol["x"], m, N, free)
-    except Exception as exc:  # CasADi / IPOPT errors become an unverified result
-        return Trajectory.failed(m, f"collocation solver raised {type(exc).__name__}: {exc}", METHOD)
+        except RuntimeError as exc:  # CasADi / IPOPT errors become an unverified result
+            return _raised(m, exc)
+        stats = solver.stats()
+        status += f"{'; then ' if attempt else ''}IPOPT {ATTEMPTS[attempt]['ipopt.mu_strategy']} " \
+                  f"{stats.get('return_status')} after {stats.get('iter_count')} iterations"
+        if stats.get("success"):
+            break
+    theta, alpha = _accelerations(sol["x"], m, N, free)
     T = T_fixed if T_fixed is not None else float(math.sqrt(max(theta, 0.0)) * Ts)
     U = alpha * (L / (T * T))
     if not (np.isfinite(T) and T > 0 and np.all(np.isfinite(U))):

@@ -319,6 +319,18 @@ def test_solver_errors_become_an_unverified_result(monkeypatch):
     assert not tr.success and "no solver here" in tr.message and isinstance(tr, Trajectory)
 
 
+def test_an_ipopt_run_that_raises_becomes_an_unverified_result(monkeypatch):
+    blocks = collocation._solver((2, 32, "euclidean", True, False, (0, 0)), 0)[1]
+
+    def crashing(**kwargs):
+        raise RuntimeError("IPOPT crashed")
+
+    monkeypatch.setattr(collocation, "_solver", lambda key, attempt: (crashing, blocks))
+    x0, y = np.array([[0.0, 0.0], [1.0, 0.0]]), np.array([[1.0, 1.0], [-1.0, 0.5]])
+    tr = plan_collocation(x0, y, game(2), LIMITS, intervals=32)
+    assert not tr.success and "raised RuntimeError: IPOPT crashed" in tr.message
+
+
 def test_the_resimulation_check_names_each_violated_bound():
     """The module's own check, fed accelerations that break one bound at a time by 1e-5."""
     x0, y, w = np.array([[0.0, 0.0], [0.0, 1.0]]), np.array([[1.0, 0.0], [1.0, 1.0]]), np.zeros((2, 2))
