@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 
 from .errors import InvalidInputError, LayoutFileError
+from .numerics import GEOMETRY_EPS
 from .validation import positive
 
 __all__ = ["Layout", "Lane", "regular_polygon", "read_layout", "parse_layout", "MAX_LAYOUT_ANCHORS"]
@@ -57,7 +58,7 @@ class Layout:
         d = np.linalg.norm(a[:, None, :] - a[None, :, :], axis=-1)
         np.fill_diagonal(d, np.inf)
         i, j = np.unravel_index(np.argmin(d), d.shape)
-        if d[i, j] <= 1e-12 * max(1.0, float(np.abs(a).max())):
+        if d[i, j] <= GEOMETRY_EPS * max(1.0, float(np.abs(a).max())):
             raise InvalidInputError(f"anchors[{min(i, j)}] and anchors[{max(i, j)}] coincide: {a[i].tolist()}")
         a.setflags(write=False)
         object.__setattr__(self, "anchors", a)

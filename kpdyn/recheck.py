@@ -17,6 +17,7 @@ import numpy as np
 from .errors import InvalidInputError
 from .game import Game
 from .kinematic.solve import Solution
+from .numerics import ROUND_OFF
 from .outcome import Outcome
 from .persistence import Document, certificate_kind
 
@@ -127,8 +128,8 @@ def _angular(game: Game, certificate) -> list[Check]:
                       f"evader win at k = {k:.6g}")]
     same = (certificate.pursuers == fresh.pursuers and tuple(certificate.anchors) == tuple(fresh.anchors)
             and len(certificate.widths) == len(fresh.widths)
-            and np.allclose(certificate.widths, fresh.widths, rtol=1e-12, atol=1e-12)
-            and np.isclose(certificate.speed_bound, fresh.speed_bound, rtol=1e-12, atol=1e-12))
+            and np.allclose(certificate.widths, fresh.widths, rtol=ROUND_OFF, atol=ROUND_OFF)
+            and np.isclose(certificate.speed_bound, fresh.speed_bound, rtol=ROUND_OFF, atol=ROUND_OFF))
     return [Check("evader certificate", True, f"recomputed: evader wins for k < {fresh.speed_bound:.6g}, the game has "
                   f"k = {k:.6g} ({fresh.reason})"),
             Check("stored certificate", same, "matches the recomputed one" if same else

@@ -5,6 +5,7 @@ from __future__ import annotations
 from .errors import InvalidInputError
 from .game import Game
 from .layout import Layout
+from .numerics import MARGIN_TOL
 
 __all__ = ["solve", "critical_speed"]
 
@@ -21,7 +22,7 @@ def _dynamic_only(limits, **options):
     return given
 
 
-def solve(game: Game, *, limits=None, method: str = "general", tol: float = 1e-9, max_rounds: int = 16,
+def solve(game: Game, *, limits=None, method: str = "general", tol: float = MARGIN_TOL, max_rounds: int = 16,
           evader: str = "auto", h: float | None = None, progress=None, cruise_ladder=_UNSET, creep=_UNSET,
           position_error=_UNSET, reaction_delay=_UNSET):
     """Certified verdict for `game`, a `kpdyn.Solution`; with `limits` (a `kpdyn.Limits`) for

@@ -21,6 +21,7 @@ import numpy as np
 from ..game import Game
 from ..kinematic.checker import CheckReport, check_nodes
 from ..kinematic.strategy import Caps, Tolerances
+from ..numerics import CHECK_TOL
 from .limits import Limits
 
 __all__ = ["check_strategy", "inside_inner", "move_time", "creep_brake", "margin_lower_bounds", "walk_holds"]
@@ -185,7 +186,7 @@ def walk_holds(game: Game, limits: Limits, source: int, target: int, start, end,
     return bool(np.all(mu[:-1] + mu[1:] >= length / (count - 1) + 2 * slack)) if count > 1 else bool(mu[0] >= slack)
 
 
-def check_strategy(game: Game, limits: Limits, strategy, *, tol: float = 1e-12) -> CheckReport:
+def check_strategy(game: Game, limits: Limits, strategy, *, tol: float = CHECK_TOL) -> CheckReport:
     """Re-verify every node and edge of `strategy` for pursuers bounded by `limits`, at the
     strategy's caps (speed, acceleration, and the creep speed of repositions and close-ins).
 

@@ -40,6 +40,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..numerics import ROUND_OFF
 from .limits import Limits
 from .profiles import rest_to_rest_time
 from .collocation_input import _polygon, _validate  # noqa: F401 (_polygon: used by the tests)
@@ -165,8 +166,8 @@ def _line_profile(d, T, N, v, a):
     h = T / N
     if d == 0:
         return np.zeros(N)
-    p = min(N // 2, math.floor(N - d / (v * h) + 1e-12))
-    if p < 1 or d / (p * (N - p) * h * h) > a * (1 + 1e-12):
+    p = min(N // 2, math.floor(N - d / (v * h) + ROUND_OFF))
+    if p < 1 or d / (p * (N - p) * h * h) > a * (1 + ROUND_OFF):
         return None
     return d / (p * (N - p) * h * h) * np.concatenate([np.ones(p), np.zeros(N - 2 * p), -np.ones(p)])
 

@@ -7,6 +7,7 @@ import math
 import numpy as np
 
 from ..errors import InvalidInputError
+from ..numerics import GEOMETRY_EPS
 from ..validation import positive, pursuer_points, require_game, require_limits
 from .trajectory import Trajectory
 
@@ -26,17 +27,17 @@ def _polygon(name, value):
         raise InvalidInputError(f"{name} has a vertex that is not finite: {p.tolist()}")
     scale = max(float(np.ptp(p, axis=0).max()), 1e-300)
     area2 = _cross(p, np.roll(p, -1, axis=0)).sum()
-    if abs(area2) <= 1e-12 * scale * scale:
+    if abs(area2) <= GEOMETRY_EPS * scale * scale:
         raise InvalidInputError(f"{name} has zero area: {p.tolist()}")
     p = p if area2 > 0 else p[::-1]  # counter-clockwise
     e = np.roll(p, -1, axis=0) - p
     length = np.hypot(e[:, 0], e[:, 1])
-    if length.min() <= 1e-12 * scale:
+    if length.min() <= GEOMETRY_EPS * scale:
         raise InvalidInputError(f"{name} repeats vertex {p[int(np.argmin(length))].tolist()}")
     e2 = np.roll(e, -1, axis=0)
     turn = _cross(e, e2)
     winding = np.arctan2(turn, np.einsum("ij,ij->i", e, e2)).sum() / (2 * math.pi)  # 1 if simple
-    if turn.min() < -1e-12 * scale * scale or abs(winding - 1) > 1e-6:
+    if turn.min() < -GEOMETRY_EPS * scale * scale or abs(winding - 1) > 1e-6:
         raise InvalidInputError(f"{name} is not a simple convex polygon: {p.tolist()}")
     normals = np.column_stack([e[:, 1], -e[:, 0]]) / length[:, None]
     return normals, np.einsum("ij,ij->i", normals, p)

@@ -36,6 +36,7 @@ from ..errors import InvalidInputError
 from ..game import Game
 from ..kinematic.regions import LaneSet, lane_set, margins
 from ..layout import Lane
+from ..numerics import MARGIN_TOL, ROUND_OFF
 from ..validation import require_game, require_limits
 from .limits import Limits, require_motion
 from .motion_models import DoubleIntegrator, model_for
@@ -146,7 +147,7 @@ def _reach_function(r: float, v: float, a: float, start, capped: bool = True, mo
 
 def _tolerance(game: Game, tol) -> float:
     if tol is None:
-        return 1e-9 * game.layout.scale
+        return MARGIN_TOL * game.layout.scale
     t = float(tol)
     if not np.isfinite(t) or t <= 0:
         raise InvalidInputError(f"tol must be finite and > 0, got {tol!r}")
@@ -158,10 +159,11 @@ def lane_margin_from_rest(game: Game, limits: Limits, lane: Lane, points, *, tol
     """Margin `mu_l` (distance units) of pursuers at rest at `points (..., 2)` for `lane`.
 
     Positive inside. The value is attained (a lower bound) and within `tol` (distance units,
-    default `1e-9` of the layout diameter) of the exact maximum. With `delay > 0` (time units)
-    the pursuers start only that long after the pass: `max_{delay <= tau <= T} r + D(tau - delay)
-    - |x - b(tau)|`, the margin of a pursuer that first brakes for at most `delay` and stops at
-    `x`. It is 1-Lipschitz in `x`. A jerk bound in `limits` is honoured.
+    default `kpdyn.numerics.MARGIN_TOL` = 1e-9 of the layout diameter) of the exact maximum. With
+    `delay > 0` (time units) the pursuers start only that long after the pass:
+    `max_{delay <= tau <= T} r + D(tau - delay) - |x - b(tau)|`, the margin of a pursuer that first
+    brakes for at most `delay` and stops at `x`. It is 1-Lipschitz in `x`. A jerk bound in `limits`
+    is honoured.
     """
     _check(game, limits, jerk=True)
     x = _points("points", points)
@@ -188,7 +190,7 @@ def moving_lane_margins(game: Game, limits: Limits, lane: Lane, points, velociti
         raise InvalidInputError(f"velocities must have the shape of points {z.shape}, got {w.shape}")
     v, a, r = game.pursuer_speed, limits.max_acceleration, game.capture_radius
     speed = np.hypot(w[..., 0], w[..., 1])
-    if np.any(speed > v * (1 + 1e-12)):
+    if np.any(speed > v * (1 + ROUND_OFF)):
         raise InvalidInputError(f"velocities must not exceed pursuer_speed {v:g}, got {float(speed.max()):g}")
     ps, e, T = _lane_geometry(game, lane)
     tol = _tolerance(game, tol)

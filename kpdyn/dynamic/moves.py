@@ -25,6 +25,7 @@ import numpy as np
 
 from ..errors import InvalidInputError
 from ..game import Game
+from ..numerics import ROUND_OFF, SAMPLE_TOL
 from ..validation import positive, pursuer_points, require_game, require_limits
 from .limits import Limits
 from .trajectory import Trajectory
@@ -32,7 +33,7 @@ from .trajectory import Trajectory
 __all__ = ["plan_transition", "transition_time", "METHODS", "CHECK_TOLERANCE"]
 
 METHODS = ("ruckig", "collocation")
-CHECK_TOLERANCE = 1e-9  # relative slack on speed and acceleration bounds when re-checking samples
+CHECK_TOLERANCE = SAMPLE_TOL  # relative slack on speed and acceleration bounds when re-checking samples
 _SQRT_HALF = 1.0 / math.sqrt(2.0)
 _INF = float("inf")
 
@@ -45,7 +46,7 @@ def _validate(starts, targets, game, limits, start_velocities, duration):
     w = np.zeros((m, 2)) if start_velocities is None else pursuer_points("start_velocities", start_velocities, m)
     v = game.pursuer_speed
     top = np.abs(w).max(axis=1) if limits.norm == "box" else np.hypot(w[:, 0], w[:, 1])
-    if (top > v * (1 + 1e-12)).any():
+    if (top > v * (1 + ROUND_OFF)).any():
         raise InvalidInputError(f"start_velocities must not exceed pursuer_speed {v:g} ({limits.norm} norm), "
                                 f"got {float(top.max()):g}")
     if duration is not None:
@@ -212,9 +213,9 @@ def _recheck(times, pos, vel, acc, targets, game, limits, model):
         return f"speed {speed:.9g} exceeds {v:.9g}"
     if accel > a * (1 + CHECK_TOLERANCE):
         return f"acceleration {accel:.9g} exceeds {a:.9g}"
-    if end > 1e-9 * scale:
+    if end > SAMPLE_TOL * scale:
         return f"ends {end:.3g} away from its target"
-    if np.abs(vel[-1]).max() > 1e-9 * v:
+    if np.abs(vel[-1]).max() > SAMPLE_TOL * v:
         return "does not end at rest"
     return ""
 
@@ -251,7 +252,7 @@ def plan_transition(starts, targets, game: Game, limits: Limits, *, start_veloci
     if any(p is None for p in pieces):
         return Trajectory.failed(m, "ruckig found no trajectory", "ruckig")
     total = max(p.duration for p in pieces)
-    if duration is not None and total > duration * (1 + 1e-12):
+    if duration is not None and total > duration * (1 + ROUND_OFF):
         return Trajectory.failed(m, f"duration {duration:.9g} is shorter than the least time {total:.9g}", "ruckig")
     total = total if duration is None else duration
     times, pos, vel, acc = _sample(pieces, total, samples)

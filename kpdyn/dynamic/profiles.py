@@ -19,6 +19,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import InvalidInputError
+from ..numerics import ROUND_OFF
 from ..validation import positive, require_limits
 from .limits import Limits
 from .motion_models import DoubleIntegrator
@@ -87,12 +88,12 @@ def rest_to_rest_distance(time, speed, limits: Limits):
     if lim.max_jerk is None:
         return DoubleIntegrator(v, a).rest_to_rest_distance(T)
     out = []
-    for t in T.ravel():  # invert the monotone Ruckig time by bisection, to 1e-12 relative
+    for t in T.ravel():  # invert the monotone Ruckig time by bisection, to ROUND_OFF relative
         lo, hi = 0.0, v * t
         for _ in range(60):
             mid = 0.5 * (lo + hi)
             lo, hi = (mid, hi) if _ruckig_rest_to_rest(mid, v, a, lim.max_jerk) <= t else (lo, mid)
-            if hi - lo <= 1e-12 * max(hi, 1e-300):
+            if hi - lo <= ROUND_OFF * max(hi, 1e-300):
                 break
         out.append(lo)
     return np.array(out).reshape(T.shape)

@@ -48,6 +48,7 @@ def achieved_tolerances(game: Game, limits: Limits, strategy: Strategy, *, rel: 
     if not ok(Tolerances()):
         raise InvalidInputError("the strategy fails kpdyn.dynamic.check_strategy without any execution error")
     r, t_min = game.capture_radius, game.layout.shortest_lane / game.evader_speed
+    # searched just below r / 2: the checker needs r > 2 * position_error, an open bound
     eps = _largest(lambda e: ok(Tolerances(e, 0.0)), 0.5 * r * (1 - 1e-9), rel) if r > 0 else 0.0
     delay = _largest(lambda d: ok(Tolerances(0.0, d)), t_min, rel)
     return Tolerances(eps, delay)

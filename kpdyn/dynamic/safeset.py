@@ -32,6 +32,7 @@ from ..game import Game
 from ..kinematic.grid import CellGrid
 from ..kinematic.regions import lane_set, paired_margins
 from ..kinematic.safeset import SafeSetResult, no_fixed_point, sweep_to_fixed_point
+from ..numerics import SAFE_SET_TOL
 from ..validation import count, positive, require_game, require_limits
 from .limits import Limits, require_motion
 
@@ -168,7 +169,7 @@ def _position_reach(s1: np.ndarray, far_safe: bool, drift_radius: float, cap_rad
 
 
 def dynamic_safe_set(game: Game, limits: Limits, *, hx: float = 0.05, hv: float = 0.1, samples: int = 128,
-                     tol: float = 1e-9, max_iterations: int = 500, memory_limit: float = 4 * 2**30,
+                     tol: float = SAFE_SET_TOL, max_iterations: int = 500, memory_limit: float = 4 * 2**30,
                      progress=None) -> SafeSetResult:
     """The greatest pursuer-favourable safe set against one double-integrator pursuer.
 

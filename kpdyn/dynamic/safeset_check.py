@@ -17,6 +17,7 @@ from scipy import ndimage
 
 from ..game import Game
 from ..kinematic.safeset_check import SafeSetCheck, hull_distance, reach_erosion
+from ..numerics import SAFE_SET_TOL
 from .limits import unsupported_motion
 
 __all__ = ["check_dynamic_safe_set"]
@@ -93,7 +94,7 @@ def _arrival(cert, safe_t, far_t, v, a, T, eps, valid):
     return out
 
 
-def check_dynamic_safe_set(game: Game, limits, certificate, *, tol: float = 1e-9,
+def check_dynamic_safe_set(game: Game, limits, certificate, *, tol: float = SAFE_SET_TOL,
                            max_reports: int = 10) -> SafeSetCheck:
     """Re-verify a `DynamicSafeSetCertificate` in `game` with pursuers bounded by `limits`."""
     cert, v_list = certificate, []

@@ -18,6 +18,7 @@ from ..kinematic.critical import check_bracket_options as _check_bracket_options
 from ..kinematic.critical import critical_speed as _kinematic_critical_speed
 from ..kinematic.evader_verdict import angular_certificate, evader_low, grid_certificate
 from ..kinematic.evader_verdict import grid_speed_bound
+from ..numerics import MARGIN_TOL
 from .evader import dynamic_grid_certificate, uses_dynamic_grid
 from ..kinematic.solve import Solution, check_options, solve_with
 from ..outcome import Outcome
@@ -89,7 +90,7 @@ def _rung_timings(timings, fraction, sol):
         timings[prefix + phase] = timings.get(prefix + phase, 0.0) + seconds
 
 
-def solve(game: Game, limits: Limits, *, method: str = "general", tol: float = 1e-9, max_rounds: int = 16,
+def solve(game: Game, limits: Limits, *, method: str = "general", tol: float = MARGIN_TOL, max_rounds: int = 16,
           cruise_ladder=CRUISE_LADDER, evader: str = "auto", h: float | None = None, progress=None,
           creep: float | None = CREEP, position_error: float = 0.0, reaction_delay: float = 0.0) -> Solution:
     """Decide `game` for pursuers bounded by `limits` (see `kpdyn.kinematic.solve` for the options).

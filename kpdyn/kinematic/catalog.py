@@ -9,6 +9,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..game import Game
+from ..numerics import MARGIN_TOL
 from .formations import Formation, GroupCache, cut_lanes, formation_for_lanes, leaving_lanes, single_anchor_lanes
 
 __all__ = ["angular_order", "contiguous_sets", "formations_of", "formation_catalog", "centre"]
@@ -53,7 +54,7 @@ def formations_of(game: Game, kind: str, sides, cache: GroupCache) -> list[Forma
     return found
 
 
-def formation_catalog(game: Game, *, cache: GroupCache | None = None, tol: float = 1e-9) -> list[Formation]:
+def formation_catalog(game: Game, *, cache: GroupCache | None = None, tol: float = MARGIN_TOL) -> list[Formation]:
     """Every existing single-anchor, contiguous cut and contiguous leaving-set formation."""
     cache = cache or GroupCache(game, tol=tol)
     n = game.layout.n

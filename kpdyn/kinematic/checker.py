@@ -14,6 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..game import Game
+from ..numerics import CHECK_TOL
 from .strategy import Caps
 
 __all__ = ["CheckReport", "intercepts", "check_nodes", "check_strategy"]
@@ -121,7 +122,7 @@ def check_nodes(game: Game, strategy, *, closes_in, held, response, tol: float) 
     return CheckReport(not bad, tuple(bad), len(nodes), edges)
 
 
-def check_strategy(game: Game, strategy, *, tol: float = 1e-12) -> CheckReport:
+def check_strategy(game: Game, strategy, *, tol: float = CHECK_TOL) -> CheckReport:
     """Re-verify every node and edge of `strategy` for `game`, at the strategy's speed cap.
 
     `tol` (relative to the layout diameter) is the slack a blocking pursuer must have.

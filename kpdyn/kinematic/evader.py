@@ -20,6 +20,7 @@ import numpy as np
 
 from ..game import Game
 from ..layout import Layout
+from ..numerics import ANGLE_TOL
 
 __all__ = ["EvaderCertificate", "cover_width", "evader_speed_bound", "evader_certificate"]
 
@@ -109,7 +110,7 @@ def evader_speed_bound(layout: Layout, pursuers: int, capture_radius: float = 0.
                              f"anchor of {list(among)} for k < {bound:.6g} (tightest at anchor {s})", among)
 
 
-def evader_certificate(game: Game, *, tol: float = 1e-9) -> EvaderCertificate | None:
+def evader_certificate(game: Game, *, tol: float = ANGLE_TOL) -> EvaderCertificate | None:
     """The certificate if it proves an evader win in `game` (with angular slack `tol` rad)."""
     cert = evader_speed_bound(game.layout, game.pursuers, game.capture_radius)
     k = game.speed_ratio

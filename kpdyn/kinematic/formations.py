@@ -23,6 +23,7 @@ import numpy as np
 
 from ..game import Game
 from ..layout import Lane
+from ..numerics import MARGIN_TOL
 from .conic import best_common_point
 from .regions import LaneSet, lane_set, margins
 
@@ -67,7 +68,7 @@ class GroupCache:
     other convex regions of the same lanes, such as the dynamic layer's inner regions.
     """
 
-    def __init__(self, game: Game, *, tol: float = 1e-9, lanes: LaneSet | None = None):
+    def __init__(self, game: Game, *, tol: float = MARGIN_TOL, lanes: LaneSet | None = None):
         self.game = game
         self.lanes = lane_set(game) if lanes is None else lanes
         self.index = {(lane.source, lane.target): i for i, lane in enumerate(game.layout.lanes)}
@@ -222,7 +223,7 @@ class _Partitioner:
 
 
 def formation_for_lanes(game: Game, lanes, *, kind: str = "lanes", label: str = "",
-                        cache: GroupCache | None = None, tol: float = 1e-9, bisections: int = 24,
+                        cache: GroupCache | None = None, tol: float = MARGIN_TOL, bisections: int = 24,
                         budget: int = 100_000) -> Formation | None:
     """The formation against `lanes` with the largest margin, or None if none exists.
 

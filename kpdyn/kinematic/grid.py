@@ -14,6 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..layout import Layout
+from ..numerics import COUNT_EPS
 from ..validation import positive
 
 __all__ = ["CellGrid", "cell_grid"]
@@ -53,7 +54,7 @@ def cell_grid(layout: Layout, h: float) -> CellGrid:
     """Cells of side `h` covering the bounding box of `layout`'s anchors, centred on it."""
     h = positive("h", h)
     lo, hi = layout.anchors.min(axis=0), layout.anchors.max(axis=0)
-    shape = tuple(max(1, math.ceil((hi[d] - lo[d]) / h - 1e-9)) for d in range(2))
+    shape = tuple(max(1, math.ceil((hi[d] - lo[d]) / h - COUNT_EPS)) for d in range(2))
     mid = 0.5 * (lo + hi)
     origin = tuple(float(mid[d] - 0.5 * h * shape[d]) for d in range(2))
     return CellGrid(origin, h, shape)

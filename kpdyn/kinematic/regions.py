@@ -20,6 +20,7 @@ import numpy as np
 
 from ..game import Game
 from ..layout import Lane
+from ..numerics import MARGIN_TOL
 
 __all__ = ["LaneSet", "lane_set", "lane_margin", "margins", "paired_margins", "LevelHull", "level_hull", "exit_steps", "blocked_lanes", "region_polygon"]
 
@@ -91,7 +92,7 @@ def lane_margin(game: Game, lane: Lane, points) -> np.ndarray:
     return margins(lane_set(game, [lane]), points)[..., 0]
 
 
-def blocked_lanes(game: Game, positions, *, tol: float = 1e-9) -> tuple[Lane, ...]:
+def blocked_lanes(game: Game, positions, *, tol: float = MARGIN_TOL) -> tuple[Lane, ...]:
     """Lanes blocked by a configuration `positions (m, 2)`: some pursuer has margin >= `tol`."""
     ls = lane_set(game)
     m = margins(ls, np.asarray(positions, float).reshape(-1, 2)).max(axis=0)

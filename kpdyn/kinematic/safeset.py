@@ -29,6 +29,7 @@ from scipy import ndimage
 
 from ..errors import InvalidInputError
 from ..game import Game
+from ..numerics import SAFE_SET_TOL
 from ..validation import count, require_game
 from .grid import CellGrid, cell_grid
 from .regions import lane_set, paired_margins
@@ -210,7 +211,7 @@ def no_fixed_point(max_iterations: int, timings: dict) -> SafeSetResult:
                          None, max_iterations, timings)
 
 
-def safe_set(game: Game, *, h: float = 0.01, evader_waits: bool = True, tol: float = 1e-9,
+def safe_set(game: Game, *, h: float = 0.01, evader_waits: bool = True, tol: float = SAFE_SET_TOL,
              max_iterations: int = 1000, memory_limit: float = 4 * 2**30, progress=None) -> SafeSetResult:
     """The greatest pursuer-favourable safe set of `game` on a grid of cell side `h` (distance units).
 

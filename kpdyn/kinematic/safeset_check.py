@@ -25,6 +25,7 @@ import numpy as np
 from scipy import ndimage
 
 from ..game import Game
+from ..numerics import SAFE_SET_TOL
 
 __all__ = ["SafeSetCheck", "check_safe_set", "hull_distance", "reach_erosion"]
 
@@ -123,7 +124,7 @@ def _lift(cells, m, combine):
     return cells if m == 1 else combine(cells[:, :, None, None], cells[None, None, :, :])
 
 
-def check_safe_set(game: Game, certificate, *, tol: float = 1e-9, max_reports: int = 10) -> SafeSetCheck:
+def check_safe_set(game: Game, certificate, *, tol: float = SAFE_SET_TOL, max_reports: int = 10) -> SafeSetCheck:
     """Re-verify `certificate` (a `SafeSetCertificate`) in `game`; `tol` (relative to the layout
     diameter) is the pursuer-favourable slack of every test."""
     v: list[str] = []

@@ -8,6 +8,7 @@ from dataclasses import dataclass, field
 
 from ..errors import InvalidInputError
 from ..game import Game
+from ..numerics import MARGIN_TOL
 from ..outcome import Outcome
 from ..progress import reporter, sweeps
 from ..validation import count, fraction, positive, pursuer_count, require_game, searchable
@@ -129,7 +130,7 @@ def _hub_roots(syn, hub_index):
     return hub, roots
 
 
-def solve(game: Game, *, method: str = "general", tol: float = 1e-9, max_rounds: int = 16,
+def solve(game: Game, *, method: str = "general", tol: float = MARGIN_TOL, max_rounds: int = 16,
           evader: str = "auto", h: float | None = None, progress=None) -> Solution:
     """Decide `game`: evader certificate first, else synthesise and check a pursuer strategy.
 

@@ -8,6 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InvalidInputError
+from ..numerics import ROUND_OFF
 
 __all__ = ["Caps", "Tolerances", "Responses", "StrategyNode", "Strategy", "export_strategy"]
 
@@ -123,16 +124,16 @@ class Caps:
     def violation(self, speed: float, acceleration: float | None = None, jerk: float | None = None) -> str | None:
         """Why a game with `speed` (and `acceleration`, `jerk`: dynamic, None unbounded) cannot
         play these caps, or None."""
-        if self.speed is not None and self.speed > speed * (1 + 1e-12):
+        if self.speed is not None and self.speed > speed * (1 + ROUND_OFF):
             return f"the strategy moves at {self.speed:.9g}, faster than the pursuer speed {speed:.9g}"
         if self.acceleration is not None and acceleration is not None and \
-                self.acceleration > acceleration * (1 + 1e-12):
+                self.acceleration > acceleration * (1 + ROUND_OFF):
             return (f"the strategy accelerates at {self.acceleration:.9g}, more than the max acceleration "
                     f"{acceleration:.9g}")
-        if jerk is not None and (self.jerk is None or self.jerk > jerk * (1 + 1e-12)):
+        if jerk is not None and (self.jerk is None or self.jerk > jerk * (1 + ROUND_OFF)):
             return (f"the strategy needs jerk {'without bound' if self.jerk is None else f'{self.jerk:.9g}'}, "
                     f"more than the max jerk {jerk:.9g}")
-        if self.creep is not None and self.creep > (self.speed or speed) * (1 + 1e-12):
+        if self.creep is not None and self.creep > (self.speed or speed) * (1 + ROUND_OFF):
             return f"the strategy creeps at {self.creep:.9g}, faster than its top speed {self.speed or speed:.9g}"
         return None
 

@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..numerics import MARGIN_TOL
+
 __all__ = ["plot_layout", "plot_regions", "plot_formation", "plot_transition", "plot_strategy", "plot_timeline",
            "formation_regions", "game_title"]
 
@@ -120,7 +122,7 @@ def _clip(subject: np.ndarray, clip: np.ndarray) -> np.ndarray:
     return out
 
 
-def formation_regions(game, formation, *, tol: float = 1e-9) -> list[np.ndarray]:
+def formation_regions(game, formation, *, tol: float = MARGIN_TOL) -> list[np.ndarray]:
     """For each pursuer of `formation` (a `Formation` or positions `(m, 2)`), the polygon where it
     blocks every lane of its group (empty `(0, 2)` if it blocks none): the paper's light-blue
     regions. Inner polygons of `region_polygon`, intersected."""
@@ -149,7 +151,7 @@ def _formation_parts(game, formation, tol):
 
 
 def plot_formation(game, formation, ax=None, *, color: str = "tab:blue", label: str | None = None,
-                   lane_regions: bool = False, tol: float = 1e-9, legend: str | None = None):
+                   lane_regions: bool = False, tol: float = MARGIN_TOL, legend: str | None = None):
     """A formation in the style of the paper's Figure 1: each pursuer's common region (light
     blue: where it blocks every lane of its group), the pursuers as circles and, with
     `lane_regions`, the region of every lane it blocks (faint).

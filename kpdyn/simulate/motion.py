@@ -18,6 +18,8 @@ from enum import Enum
 
 import numpy as np
 
+from ..numerics import ROUND_OFF, SAMPLE_TOL
+
 __all__ = ["HUB", "LegKind", "Piece", "Ball", "Leg", "hold", "first_entry", "first_root"]
 
 #: Goal marker of a leg whose pursuers walk to the strategy's hub.
@@ -195,7 +197,7 @@ def first_root(coeffs, lo: float, hi: float) -> float | None:
     scale = max(1.0, abs(hi))
     deriv = [k * a for k, a in enumerate(c)][1:]
     for s in real:
-        if s < lo - 1e-9 * scale or s > hi + 1e-9 * scale:
+        if s < lo - SAMPLE_TOL * scale or s > hi + SAMPLE_TOL * scale:
             continue
         for _ in range(3):  # polish; keep the bracketed value if Newton wanders
             d = _polyval(deriv, s)
@@ -206,6 +208,6 @@ def first_root(coeffs, lo: float, hi: float) -> float | None:
                 break
             s -= step
         s = min(max(s, lo), hi)
-        if _polyval(c, s) <= 1e-12 * max(1.0, abs(c[0])):
+        if _polyval(c, s) <= ROUND_OFF * max(1.0, abs(c[0])):
             return s
     return None

@@ -27,6 +27,7 @@ import numpy as np
 
 from ..errors import KpdynError
 from ..game import Game
+from ..numerics import SAMPLE_TOL
 from .motion import Leg, LegKind, Piece, first_root, hold
 
 __all__ = ["KinematicMover", "DynamicMover"]
@@ -150,7 +151,7 @@ class DynamicMover:
             p0, v0 = states[k][0][0], states[k][1][0]
             acc = (states[k + 1][1][0] - v0) / dt if dt > 0 else np.zeros(2)
             end = p0 + v0 * dt + 0.5 * dt * dt * acc
-            if math.hypot(*(end - states[k + 1][0][0])) > 1e-9 * scale:
+            if math.hypot(*(end - states[k + 1][0][0])) > SAMPLE_TOL * scale:
                 raise KpdynError(f"the Ruckig move {p.tolist()} -> {q.tolist()} is not bang-coast-bang "
                                  f"(phase {k} ends {math.hypot(*(end - states[k + 1][0][0])):.3g} off)")
             pieces.append((bounds[k], dt, p0, v0, acc))
