@@ -32,8 +32,9 @@ from ..game import Game
 from ..kinematic.grid import CellGrid
 from ..kinematic.regions import lane_set, paired_margins
 from ..kinematic.safeset import SafeSetResult, no_fixed_point, sweep_to_fixed_point
-from ..validation import count, positive
-from .limits import Limits
+from ..numerics import SAFE_SET_TOL
+from ..validation import count, positive, require_game, require_limits
+from .limits import Limits, require_motion
 
 __all__ = ["DynamicSafeSetCertificate", "dynamic_safe_set", "dynamic_grids",
            "estimate_dynamic_bytes"]
@@ -168,7 +169,7 @@ def _position_reach(s1: np.ndarray, far_safe: bool, drift_radius: float, cap_rad
 
 
 def dynamic_safe_set(game: Game, limits: Limits, *, hx: float = 0.05, hv: float = 0.1, samples: int = 128,
-                     tol: float = 1e-9, max_iterations: int = 500, memory_limit: float = 4 * 2**30,
+                     tol: float = SAFE_SET_TOL, max_iterations: int = 500, memory_limit: float = 4 * 2**30,
                      progress=None) -> SafeSetResult:
     """The greatest pursuer-favourable safe set against one double-integrator pursuer.
 
@@ -177,14 +178,11 @@ def dynamic_safe_set(game: Game, limits: Limits, *, hx: float = 0.05, hv: float 
     `memory_limit` bytes is refused. A certificate only if the iteration converged and some state
     is safe.
     """
-    if not isinstance(game, Game):
-        raise InvalidInputError(f"game must be a kpdyn.Game, got {type(game).__name__}")
-    if not isinstance(limits, Limits):
-        raise InvalidInputError(f"limits must be a kpdyn.dynamic.Limits, got {type(limits).__name__}")
+    require_game(game)
+    require_limits(limits)
     if game.pursuers != 1:
         raise InvalidInputError(f"pursuers must be 1 for a dynamic grid certificate, got {game.pursuers}")
-    if limits.norm != "euclidean":
-        raise InvalidInputError(f"the dynamic grid certificate uses the Euclidean norm, got limits.norm={limits.norm!r}")
+    require_motion(limits, jerk=True, box=False, what="the dynamic grid certificate")
     count("samples", samples, 8)
     count("max_iterations", max_iterations, 1)
     need = estimate_dynamic_bytes(game, hx, hv)

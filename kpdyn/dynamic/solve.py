@@ -18,23 +18,19 @@ from ..kinematic.critical import check_bracket_options as _check_bracket_options
 from ..kinematic.critical import critical_speed as _kinematic_critical_speed
 from ..kinematic.evader_verdict import angular_certificate, evader_low, grid_certificate
 from ..kinematic.evader_verdict import grid_speed_bound
+from ..numerics import MARGIN_TOL
 from .evader import dynamic_grid_certificate, uses_dynamic_grid
 from ..kinematic.solve import Solution, check_options, solve_with
+from ..outcome import Outcome
 from ..kinematic.strategy import Tolerances
 from ..layout import Layout
 from ..progress import reporter, sweeps
-from ..validation import number
+from ..validation import number, require_game, require_limits
 from .checker import check_strategy
 from .limits import Limits
 from .model import DynamicModel
 
 __all__ = ["solve", "critical_speed"]
-
-
-def _limits(limits) -> Limits:
-    if not isinstance(limits, Limits):
-        raise InvalidInputError(f"limits must be a kpdyn.dynamic.Limits, got {type(limits).__name__}")
-    return limits
 
 
 def _euclidean(limits: Limits) -> Limits:
@@ -94,7 +90,7 @@ def _rung_timings(timings, fraction, sol):
         timings[prefix + phase] = timings.get(prefix + phase, 0.0) + seconds
 
 
-def solve(game: Game, limits: Limits, *, method: str = "general", tol: float = 1e-9, max_rounds: int = 16,
+def solve(game: Game, limits: Limits, *, method: str = "general", tol: float = MARGIN_TOL, max_rounds: int = 16,
           cruise_ladder=CRUISE_LADDER, evader: str = "auto", h: float | None = None, progress=None,
           creep: float | None = CREEP, position_error: float = 0.0, reaction_delay: float = 0.0) -> Solution:
     """Decide `game` for pursuers bounded by `limits` (see `kpdyn.kinematic.solve` for the options).
@@ -129,9 +125,8 @@ def solve(game: Game, limits: Limits, *, method: str = "general", tol: float = 1
     `progress` as in `kpdyn.kinematic.solve`; `solution.timings` holds every phase, those of a
     slower cruise rung prefixed `cruise 0.9: `.
     """
-    if not isinstance(game, Game):
-        raise InvalidInputError(f"game must be a kpdyn.Game, got {type(game).__name__}")
-    limits = _limits(limits)
+    require_game(game)
+    limits = require_limits(limits)
     ladder = _ladder(cruise_ladder)
     creep = _creep(creep)
     tolerates = Tolerances(position_error, reaction_delay)
@@ -148,8 +143,8 @@ def solve(game: Game, limits: Limits, *, method: str = "general", tol: float = 1
             cert, note = _timed(timings, "dynamic grid certificate", report, lambda: dynamic_grid_certificate(
                 game, limits, evader, progress=sweeps(report, "dynamic grid certificate")))
         if cert is not None:
-            return Solution(game, "evader", method, None, cert, None, cert.reason, timings, limits=limits)
-        return Solution(game, "undecided", method, None, None, None,
+            return Solution(game, Outcome.EVADER, method, None, cert, None, cert.reason, timings, limits=limits)
+        return Solution(game, Outcome.UNDECIDED, method, None, None, None,
                         "capture radius 0: a pursuer that has to brake cannot reach the apex of a lane's region "
                         "in time, so no close-in can be certified; give capture_radius > 0"
                         + (f"; {note}" if note else ""), timings, limits=limits)
@@ -160,17 +155,17 @@ def solve(game: Game, limits: Limits, *, method: str = "general", tol: float = 1
                         creep, tolerates)
         _rung_timings(timings, fraction, sol)
         first = first or sol
-        if sol.outcome == "evader" or (sol.outcome == "pursuers" and fraction == 1.0):
+        if sol.outcome == Outcome.EVADER or (sol.outcome == Outcome.PURSUERS and fraction == 1.0):
             return replace(sol, game=game, stats={**sol.stats, "cruise speed": cruise.pursuer_speed},
                            timings=timings)
-        if sol.outcome == "pursuers":
+        if sol.outcome == Outcome.PURSUERS:
             note = f"; the pursuers cruise at {cruise.pursuer_speed:.6g} (checked in that game)"
             return replace(sol, game=game, message=sol.message + note,
                            stats={**sol.stats, "cruise speed": cruise.pursuer_speed}, timings=timings)
     cert, note = _timed(timings, "dynamic grid certificate", report, lambda: dynamic_grid_certificate(
         game, limits, evader, progress=sweeps(report, "dynamic grid certificate")))
     if cert is not None:
-        return Solution(game, "evader", method, first.strategy, cert, first.check, cert.reason, timings,
+        return Solution(game, Outcome.EVADER, method, first.strategy, cert, first.check, cert.reason, timings,
                         first.stats, limits)
     return replace(first, game=game, message=first.message + (f"; {note}" if note else ""), timings=timings)
 
@@ -203,7 +198,7 @@ def critical_speed(layout: Layout, pursuers: int, limits: Limits, *, tol: float 
     pursuers) or, for one pursuer where inertia matters (`kpdyn.dynamic.evader`), the largest speed
     ratio with a checked position-velocity safe set, bisected to `max(tol, 0.01)` up to `k_max`.
     """
-    limits = _limits(limits)
+    limits = require_limits(limits)
     ladder = _ladder(cruise_ladder)
     creep = _creep(creep)
     Tolerances(position_error, reaction_delay)  # validated before any work

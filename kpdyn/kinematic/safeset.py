@@ -29,7 +29,8 @@ from scipy import ndimage
 
 from ..errors import InvalidInputError
 from ..game import Game
-from ..validation import count
+from ..numerics import SAFE_SET_TOL
+from ..validation import count, require_game
 from .grid import CellGrid, cell_grid
 from .regions import lane_set, paired_margins
 
@@ -104,8 +105,7 @@ def estimate_bytes(game: Game, h: float) -> int:
 
 
 def _check_inputs(game, h, max_iterations, memory_limit):
-    if not isinstance(game, Game):
-        raise InvalidInputError(f"game must be a kpdyn.Game, got {type(game).__name__}")
+    require_game(game)
     if game.pursuers > MAX_GRID_PURSUERS:
         raise InvalidInputError(f"pursuers must be <= {MAX_GRID_PURSUERS} for a grid certificate "
                                 f"(the state space grows as cells^m), got {game.pursuers}")
@@ -211,7 +211,7 @@ def no_fixed_point(max_iterations: int, timings: dict) -> SafeSetResult:
                          None, max_iterations, timings)
 
 
-def safe_set(game: Game, *, h: float = 0.01, evader_waits: bool = True, tol: float = 1e-9,
+def safe_set(game: Game, *, h: float = 0.01, evader_waits: bool = True, tol: float = SAFE_SET_TOL,
              max_iterations: int = 1000, memory_limit: float = 4 * 2**30, progress=None) -> SafeSetResult:
     """The greatest pursuer-favourable safe set of `game` on a grid of cell side `h` (distance units).
 

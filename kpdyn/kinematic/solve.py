@@ -8,9 +8,10 @@ from dataclasses import dataclass, field
 
 from ..errors import InvalidInputError
 from ..game import Game
+from ..numerics import MARGIN_TOL
 from ..outcome import Outcome
 from ..progress import reporter, sweeps
-from ..validation import count, fraction, positive, pursuer_count, searchable
+from ..validation import count, fraction, positive, pursuer_count, require_game, searchable
 from .catalog import centre, formation_catalog
 from .checker import CheckReport, check_strategy
 from .evader import EvaderCertificate
@@ -38,7 +39,7 @@ class Solution:
     """
 
     game: Game
-    outcome: str
+    outcome: Outcome
     method: str
     strategy: Strategy | None
     evader_certificate: EvaderCertificate | None
@@ -65,7 +66,7 @@ class Solution:
     @property
     def success(self) -> bool:
         """True when the verdict is certified either way."""
-        return self.outcome != "undecided"
+        return self.outcome != Outcome.UNDECIDED
 
     @property
     def wins_from(self) -> tuple[int, ...]:
@@ -129,7 +130,7 @@ def _hub_roots(syn, hub_index):
     return hub, roots
 
 
-def solve(game: Game, *, method: str = "general", tol: float = 1e-9, max_rounds: int = 16,
+def solve(game: Game, *, method: str = "general", tol: float = MARGIN_TOL, max_rounds: int = 16,
           evader: str = "auto", h: float | None = None, progress=None) -> Solution:
     """Decide `game`: evader certificate first, else synthesise and check a pursuer strategy.
 
@@ -153,8 +154,7 @@ def solve(game: Game, *, method: str = "general", tol: float = 1e-9, max_rounds:
     game, a pursuer-strategy search only for `n <= 64` anchors (`n <= 32` with `m >= 2`: the
     partition search's margin arrays outgrow 2 GiB), see `kpdyn.validation.searchable`.
     """
-    if not isinstance(game, Game):
-        raise InvalidInputError(f"game must be a kpdyn.Game, got {type(game).__name__}")
+    require_game(game)
     return solve_with(game, method=method, tol=tol, max_rounds=max_rounds, evader=evader, h=h, progress=progress)
 
 
@@ -173,10 +173,10 @@ def solve_with(game: Game, *, method: str, tol: float, max_rounds: int, lanes=No
     with timings("evader certificate"):
         cert = angular_certificate(game, evader)
     if cert is not None:
-        return Solution(game, "evader", method, None, cert, None, cert.reason, dict(timings), limits=limits)
+        return Solution(game, Outcome.EVADER, method, None, cert, None, cert.reason, dict(timings), limits=limits)
     searchable(game.layout.n, game.pursuers)
     sol = _pursuer_side(game, method, tol, max_rounds, lanes, model, checker, limits, timings)
-    if sol.outcome == "pursuers":
+    if sol.outcome == Outcome.PURSUERS:
         return sol
     with timings("grid certificate"):
         cert, note = grid_certificate(game, evader, h=h, progress=sweeps(report, "grid certificate"))
@@ -187,7 +187,7 @@ def solve_with(game: Game, *, method: str, tol: float, max_rounds: int, lanes=No
     message = cert.reason
     if sol.strategy is not None and sol.check is not None and sol.check.ok:
         message += f"; a checked pursuer strategy without hub still wins from its own {len(sol.strategy.nodes)} nodes"
-    return Solution(game, "evader", method, sol.strategy, cert, sol.check, message, dict(timings), sol.stats,
+    return Solution(game, Outcome.EVADER, method, sol.strategy, cert, sol.check, message, dict(timings), sol.stats,
                     limits)
 
 
@@ -259,7 +259,7 @@ def _pursuer_side(game, method, tol, max_rounds, lanes, model, checker, limits, 
     stats = {"formations": len(catalog), "rounds": syn.rounds, "synthesis nodes": len(syn.nodes),
              "line searches": syn.line_searches, "group solves": cache.solves}
     if not syn.nodes:
-        return Solution(game, "undecided", method, None, None, None,
+        return Solution(game, Outcome.UNDECIDED, method, None, None, None,
                         "no formation closes in at any anchor, and no evader certificate either", dict(timings),
                         stats, limits)
     # the pursuers cap themselves at this game's speed (and the model's acceleration and creep), so
@@ -279,8 +279,8 @@ def _pursuer_side(game, method, tol, max_rounds, lanes, model, checker, limits, 
     with timings("check"):
         report = checker(game, strategy)
     if not report.ok:
-        return Solution(game, "undecided", method, strategy, None, report,
+        return Solution(game, Outcome.UNDECIDED, method, strategy, None, report,
                         f"the synthesised strategy failed its check ({len(report.violations)} violations): "
                         f"{report.violations[0]}", dict(timings), stats, limits)
-    outcome = "pursuers" if strategy.hub is not None else "undecided"
+    outcome = Outcome.PURSUERS if strategy.hub is not None else Outcome.UNDECIDED
     return Solution(game, outcome, method, strategy, None, report, message, dict(timings), stats, limits)
