@@ -18,6 +18,7 @@ import numpy as np
 import kpdyn
 from kpdyn.dynamic import Limits
 from kpdyn.layout import parse_layout
+from kpdyn.outcome import Outcome
 from kpdyn.regions import RegionsProblem, trace_regions
 
 
@@ -30,9 +31,9 @@ def grid_boundaries(problem, accelerations, speeds):
         for k in speeds:
             limits = None if math.isinf(a) else Limits(float(a))
             sol = kpdyn.solve(problem.game(float(k)), limits=limits, evader=problem.evader, h=problem.h)
-            if sol.outcome == "pursuers":
+            if sol.outcome == Outcome.PURSUERS:
                 high = min(high, k)
-            elif sol.outcome == "evader":
+            elif sol.outcome == Outcome.EVADER:
                 low = max(low, k)
         out.append((high, low, len(speeds), time.perf_counter() - t))
     return out

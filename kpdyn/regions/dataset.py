@@ -17,6 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import InvalidInputError
+from ..numerics import ROUND_OFF
 from .trace import WinRegions
 
 __all__ = ["to_dataset", "save", "open_regions", "certificate_folder", "recheck_saved"]
@@ -177,7 +178,7 @@ def recheck_saved(ds, path) -> list[tuple[float, str, bool, str]]:
         document = read(base / name)
         report = recheck(document)
         g = document.game
-        same = (math.isclose(g.speed_ratio, k, rel_tol=0, abs_tol=1e-12)
+        same = (math.isclose(g.speed_ratio, k, rel_tol=0, abs_tol=ROUND_OFF)
                 and (document.limits is None) == math.isinf(a)
                 and (document.limits is None or math.isclose(document.limits.max_acceleration, a)))
         out.append((a, side, report.ok and same,

@@ -30,6 +30,8 @@ import numpy as np
 from ..errors import InvalidInputError, KpdynError
 from ..game import Game
 from ..layout import Layout
+from ..numerics import ROUND_OFF
+from ..outcome import Outcome
 from ..validation import count, fraction, positive, pursuer_count, searchable
 
 __all__ = ["RegionsProblem", "RegionRow", "WinRegions", "trace_regions", "Probe"]
@@ -215,7 +217,7 @@ class _Tracer:
             from ..dynamic.solve import solve
 
             sol = solve(game, Limits(a), method=self.p.method, evader="none")
-        won = sol.outcome == "pursuers"
+        won = sol.outcome == Outcome.PURSUERS
         self._record(a, k, "pursuers", won, t0)
         return sol if won else None
 
@@ -278,7 +280,7 @@ class _Tracer:
         if best is None:
             step = tol
             k = failed + step
-            while k <= self.p.k_max + 1e-12:
+            while k <= self.p.k_max * (1 + ROUND_OFF):
                 sol = self.pursuer_probe(k, a)
                 if sol is not None:
                     best = (k, sol, "probe")
@@ -288,7 +290,7 @@ class _Tracer:
                 k = min(failed + step, self.p.k_max) if failed < self.p.k_max else math.inf
             if best is None:
                 return math.inf, None, f"no win up to k = {self.p.k_max:g}", failed
-        while best[0] - failed > tol * (1 + 1e-9):  # no probe for a float rounding of tol
+        while best[0] - failed > tol * (1 + ROUND_OFF):  # no probe for a float rounding of tol
             k = 0.5 * (failed + best[0])
             sol = self.pursuer_probe(k, a)
             if sol is not None:
@@ -326,7 +328,7 @@ class _Tracer:
                 step *= 2
         if math.isinf(failed):  # certified up to k_max - step: bisect the rest against k_max
             failed = self.p.k_max
-        while failed - low > tol * (1 + 1e-9):
+        while failed - low > tol * (1 + ROUND_OFF):
             k = 0.5 * (low + failed)
             c = self.evader_probe(k, a)
             if c is None:
@@ -513,7 +515,7 @@ def _kinematic_row(problem: RegionsProblem) -> RegionRow:
     b = critical_speed(problem.layout, problem.pursuers, tol=problem.tol, evader_speed=problem.evader_speed,
                        capture_radius=problem.capture_radius, method=problem.method, k_max=problem.k_max,
                        evader=problem.evader, h=problem.h, evader_waits=problem.evader_waits)
-    failed = max((k for k, outcome, _ in b.probes if k < b.high and outcome != "pursuers"), default=math.nan)
+    failed = max((k for k, outcome, _ in b.probes if k < b.high and outcome != Outcome.PURSUERS), default=math.nan)
     return RegionRow(math.inf, b.high, b.high_solution, "probe" if b.high_solution is not None else b.message,
                      failed, b.low, b.low_certificate, "kinematic", math.nan)
 
