@@ -195,14 +195,12 @@ def _random_layout(where, i, value) -> Layout:
                "layouts", "random", i)
 
 
-def parse(text: str, *, path: Path | None = None) -> Study:
-    """Validate study `text` (TOML); `path` resolves relative file names and names errors."""
-    source = str(path) if path else "<study>"
-    where = _Where(text, source)
+def _read_toml(where: _Where, text: str) -> dict:
+    """Phase 1: the TOML itself; only known tables, and only known keys in [study] and [grid]."""
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
-        raise StudyError(f"{source}: not valid TOML: {exc}") from None
+        raise StudyError(f"{where.source}: not valid TOML: {exc}") from None
     for key in data:
         if key not in _KEYS:
             where.fail(f"unknown table {key!r} (known: {sorted(_KEYS)})", key)
@@ -213,7 +211,11 @@ def parse(text: str, *, path: Path | None = None) -> Study:
         for key in section:
             if key not in _KEYS[table]:
                 where.fail(f"unknown key {table}.{key} = {section[key]!r} (known: {sorted(_KEYS[table])})", table, key)
-    study, grid = data.get("study", {}), data.get("grid", {})
+    return data
+
+
+def _run_options(where: _Where, study: dict, path: Path | None) -> dict:
+    """Phase 2: the [study] table, with defaults: name, output (resolved), radius, speeds, tol, batch."""
     base = path.parent if path else None
     name = study.get("name", path.stem if path else "study")
     if not isinstance(name, str):
@@ -229,7 +231,12 @@ def parse(text: str, *, path: Path | None = None) -> Study:
     if not isinstance(crit, bool):
         where.fail(f"study.critical_speed must be true or false, got {crit!r}", "study", "critical_speed")
     batch = _number(where, "study", "batch", study.get("batch", 10), low=0, integer=True)
-    layouts = data.get("layouts")
+    return dict(name=name, output=output, capture_radius=float(radius), evader_speed=float(ve), tol=float(tol),
+                critical_speed=crit, batch=int(batch))
+
+
+def _layouts(where: _Where, layouts, base: Path | None) -> tuple[Layout, ...]:
+    """Phase 3: the [[layouts]] entries, built, with distinct names."""
     if not isinstance(layouts, list) or not layouts:
         where.fail("the study needs at least one [[layouts]] entry", "layouts")
     built = tuple(_layout(where, i, entry, base) for i, entry in enumerate(layouts))
@@ -237,6 +244,12 @@ def parse(text: str, *, path: Path | None = None) -> Study:
     if len(set(names)) != len(names):
         dup = next(n for n in names if names.count(n) > 1)
         where.fail(f"two layouts are both named {dup!r}; give one a name = \"...\"", "layouts")
+    return built
+
+
+def _grid_axes(where: _Where, grid: dict) -> dict:
+    """Phase 4: the [grid] table: pursuer counts, speed ratios (sorted), accelerations (sorted, the
+    kinematic row as `inf`, last) and the optional jerk bound; no repeated values."""
     for key in ("pursuers", "speeds", "accelerations"):
         if key not in grid:
             where.fail(f"grid.{key} is required", "grid")
@@ -267,8 +280,18 @@ def parse(text: str, *, path: Path | None = None) -> Study:
     for key, values in (("pursuers", pursuers), ("speeds", speeds), ("accelerations", acc)):
         if len(set(values)) != len(values):
             where.fail(f"grid.{key} has repeated values: {values!r}", "grid", key)
-    return Study(name, path, output, built, tuple(int(m) for m in pursuers), tuple(float(k) for k in sorted(speeds)),
-                 tuple(sorted(acc)), float(radius), float(ve), float(tol), crit, int(batch), text, jerk)
+    return dict(pursuers=tuple(int(m) for m in pursuers), speeds=tuple(float(k) for k in sorted(speeds)),
+                accelerations=tuple(sorted(acc)), jerk=jerk)
+
+
+def parse(text: str, *, path: Path | None = None) -> Study:
+    """Validate study `text` (TOML); `path` resolves relative file names and names errors."""
+    where = _Where(text, str(path) if path else "<study>")
+    data = _read_toml(where, text)
+    options = _run_options(where, data.get("study", {}), path)
+    layouts = _layouts(where, data.get("layouts"), path.parent if path else None)
+    axes = _grid_axes(where, data.get("grid", {}))
+    return Study(path=path, layouts=layouts, text=text, **options, **axes)
 
 
 def load(path) -> Study:
