@@ -157,14 +157,26 @@ class _Partitioner:
     def split(self, m: int, tau: float, budget: int):
         """At most `m` groups (frozensets of global indices), each of common margin >= tau; None
         if there is none or the search took more than `budget` steps."""
-        n = len(self.members)
         ok = self.pair >= tau
         if not ok.diagonal().all():
             return None
         np.fill_diagonal(ok, False)
-        masks = [sum(1 << int(j) for j in np.flatnonzero(row)) for row in ok]
-        # lanes that pairwise cannot share a group need groups of their own: a greedy clique of
-        # them goes first (no symmetric branching); more than `m` of them settles the answer
+        order = self._order(ok, m)
+        if order is None:
+            return None
+        groups = self._place(ok, order, m, tau, budget)
+        if groups is None:
+            return None
+        return [frozenset(self.members[i] for i in g) for g in groups]
+
+    @staticmethod
+    def _order(ok: np.ndarray, m: int) -> list[int] | None:
+        """The order lanes are placed in (local indices), or None if more than `m` groups are needed.
+
+        Lanes that pairwise cannot share a group need groups of their own: a greedy clique of
+        them goes first (no symmetric branching); more than `m` of them settles the answer.
+        The rest follow by how few lanes they are compatible with.
+        """
         by_freedom = [int(i) for i in np.argsort(ok.sum(axis=1), kind="stable")]
         clique = []
         for i in by_freedom:
@@ -172,7 +184,14 @@ class _Partitioner:
                 clique.append(i)
         if len(clique) > m:
             return None
-        order = clique + [i for i in by_freedom if i not in clique]
+        return clique + [i for i in by_freedom if i not in clique]
+
+    def _place(self, ok: np.ndarray, order: list[int], m: int, tau: float, budget: int) -> list[list[int]] | None:
+        """Backtracking: put each lane of `order` into one of at most `m` groups whose lanes
+        pairwise (`ok`) and triple-wise share a point of margin >= tau; the groups (local
+        indices), or None if there are none or `budget` steps did not settle it."""
+        n = len(order)
+        masks = [sum(1 << int(j) for j in np.flatnonzero(row)) for row in ok]
         rest = [sum(1 << i for i in order[t:]) for t in range(n + 1)]  # lanes not yet placed
         groups: list[list[int]] = []
         allowed: list[int] = []  # per group: lanes compatible with every member, as a bit mask
@@ -216,9 +235,7 @@ class _Partitioner:
                 allowed.pop()
             return False
 
-        if not place(0):
-            return None
-        return [frozenset(self.members[i] for i in g) for g in groups]
+        return groups if place(0) else None
 
 
 def formation_for_lanes(game: Game, lanes, *, kind: str = "lanes", label: str = "",
