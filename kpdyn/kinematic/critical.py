@@ -93,66 +93,94 @@ def critical_speed(layout: Layout, pursuers: int, *, tol: float = 1e-3, evader_s
     tol, k_max = check_bracket_options(layout, pursuers, dict(
         tol=tol, k_max=k_max, scan=scan, method=method, evader=evader, h=h, progress=progress,
         evader_speed=evader_speed, capture_radius=capture_radius, **solve_options))
-    scan = int(scan)
     report = reporter(progress)
     if isinstance(report, StderrProgress):  # the default reporter also shows each probe's phases
         solve_options = {**solve_options, "progress": report}
     start = time.perf_counter()
     base = Game(layout, pursuers, 1.0 * evader_speed, evader_speed, capture_radius, evader_waits)
-    probes = []
+    prober = _Prober(base, solver or solve, method, solve_options, report)
     timings = {}
     if known_low is not None:
         low, cert = known_low
     else:
-        low, cert, grid_probes, seconds = evader_low(layout, pursuers, evader=evader, h=h, tol=tol, k_max=k_max,
-                                                     evader_speed=evader_speed, capture_radius=capture_radius,
-                                                     evader_waits=evader_waits)
-        probes.extend((k, outcome, 0.0) for k, outcome, _ in grid_probes)
-        timings["evader certificate"] = seconds
+        low, cert = _evader_side(prober, timings, layout, pursuers, evader=evader, h=h, tol=tol, k_max=k_max,
+                                 evader_speed=evader_speed, capture_radius=capture_radius, evader_waits=evader_waits)
+    failed, best = _probe_upwards(prober, low, tol, k_max)
+    if best is None:
+        timings["total"] = time.perf_counter() - start
+        return SpeedBracket(low, math.inf, cert, None, tuple(prober.probes),
+                            f"no pursuer win certified up to k = {k_max:g}", timings)
+    failed, best = _bisect(prober, failed, best, tol)
+    failed, best = _scan_below(prober, low, failed, best, int(scan), tol)
+    msg = (f"evader wins below {low:.6g} ({cert.reason}); pursuers win from every start at "
+           f"{best[0]:.6g}; not certified at {failed:.6g}")
+    timings["total"] = time.perf_counter() - start
+    return SpeedBracket(low, best[0], cert, best[1], tuple(prober.probes), msg, timings)
 
-    def probe(k: float) -> Solution:
+
+class _Prober:
+    """Decides the pursuer side at one speed ratio at a time, recording `(k, outcome, seconds)`."""
+
+    def __init__(self, base: Game, solver, method: str, solve_options: dict, report):
+        self.base, self.solver, self.method = base, solver, method
+        self.solve_options, self.report = solve_options, report
+        self.probes: list[tuple] = []
+
+    def __call__(self, k: float) -> Solution:
         t = time.perf_counter()
-        sol = (solver or solve)(base.with_speed(k * evader_speed), method=method, evader="none", **solve_options)
-        probes.append((k, sol.outcome, time.perf_counter() - t))
-        if report is not None:
-            report(k, sol)
+        sol = self.solver(self.base.with_speed(k * self.base.evader_speed), method=self.method, evader="none",
+                          **self.solve_options)
+        self.probes.append((k, sol.outcome, time.perf_counter() - t))
+        if self.report is not None:
+            self.report(k, sol)
         return sol
 
-    # failing probes are the expensive ones: try just above `low` (often tight), then jump far
-    # (64 tol) and double, so that the bisection below starts from a short bracket
-    failed, best, step = low, None, tol
+
+def _evader_side(prober: _Prober, timings: dict, layout, pursuers, **options):
+    """The evader's bound `(low, certificate)`; its grid probes are recorded with zero seconds."""
+    low, cert, grid_probes, seconds = evader_low(layout, pursuers, **options)
+    prober.probes.extend((k, outcome, 0.0) for k, outcome, _ in grid_probes)
+    timings["evader certificate"] = seconds
+    return low, cert
+
+
+def _probe_upwards(probe: _Prober, low: float, tol: float, k_max: float):
+    """`(failed, best)`: the last uncertified probe and the first win `(k, solution)`, None if
+    none up to `k_max`.
+
+    Failing probes are the expensive ones: try just above `low` (often tight), then jump far
+    (64 tol) and double, so that the bisection starts from a short bracket.
+    """
+    failed, step = low, tol
     k = low + step
     while k <= k_max:
         sol = probe(k)
         if sol.outcome == "pursuers":
-            best = (k, sol)
-            break
+            return failed, (k, sol)
         failed, step = k, (64 * tol if step == tol else 2 * step)
         k = low + step
-    if best is None:
-        timings["total"] = time.perf_counter() - start
-        return SpeedBracket(low, math.inf, cert, None, tuple(probes),
-                            f"no pursuer win certified up to k = {k_max:g}", timings)
+    return failed, None
 
-    def bisect(failed, best):
-        while best[0] - failed > tol:
-            k = 0.5 * (failed + best[0])
-            sol = probe(k)
-            if sol.outcome == "pursuers":
-                best = (k, sol)
-            else:
-                failed = k
-        return failed, best
 
-    failed, best = bisect(failed, best)
-    if failed - low > 2 * tol:  # room below the bracket for a win that a failed probe hid
+def _bisect(probe: _Prober, failed: float, best: tuple, tol: float):
+    """Halve `[failed, best]` until it is at most `tol` wide; the new `(failed, best)`."""
+    while best[0] - failed > tol:
+        k = 0.5 * (failed + best[0])
+        sol = probe(k)
+        if sol.outcome == "pursuers":
+            best = (k, sol)
+        else:
+            failed = k
+    return failed, best
+
+
+def _scan_below(probe: _Prober, low: float, failed: float, best: tuple, scan: int, tol: float):
+    """The synthesis is not monotone in k: probe `scan` evenly spaced speeds in `(low, failed)`
+    when there is room (over `2 tol`), and bisect down from the lowest that wins."""
+    if failed - low > 2 * tol:
         grid = [low + (failed - low) * i / (scan + 1) for i in range(1, scan + 1)]
         for below, k in zip([low] + grid, grid):
             sol = probe(k)
             if sol.outcome == "pursuers":
-                failed, best = bisect(below, (k, sol))
-                break
-    msg = (f"evader wins below {low:.6g} ({cert.reason}); pursuers win from every start at "
-           f"{best[0]:.6g}; not certified at {failed:.6g}")
-    timings["total"] = time.perf_counter() - start
-    return SpeedBracket(low, best[0], cert, best[1], tuple(probes), msg, timings)
+                return _bisect(probe, below, (k, sol), tol)
+    return failed, best
