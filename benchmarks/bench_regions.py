@@ -5,7 +5,8 @@
 
 First `kpdyn.regions.trace_regions` traces both boundaries. Then every cell of the grid with the
 same rows and speed ratios `k_min, k_min + tol, ..., k_max` is solved the way a study cell is
-(`kpdyn.solve`, both sides). The table gives both times, the grid's boundaries read off its cells
+(`kpdyn.solve` for the pursuers, the kinematic evader certificate for the evader; the trace
+is run without the position-velocity grid too, so both certify the same things). The table gives both times, the grid's boundaries read off its cells
 (least pursuer win, largest evader win) beside the trace's, and the ratio of the times.
 """
 
@@ -23,19 +24,29 @@ from kpdyn.regions import RegionsProblem, trace_regions
 
 
 def grid_boundaries(problem, accelerations, speeds):
-    """`(k_high, k_low, cells, seconds)` per acceleration from solving every cell."""
+    """`(k_high, k_low, cells, seconds)` per acceleration from solving every cell.
+
+    Each cell is solved for the pursuers as a study cell is (`kpdyn.solve`, no evader
+    certificate). The evader side is the kinematic one: its certificate at `k` is computed once and
+    counted for every row, which favours the grid (a study computes it per cell)."""
+    t = time.perf_counter()
+    evader = {}
+    for k in speeds:
+        sol = kpdyn.solve(problem.game(float(k)), evader=problem.evader, h=problem.h)
+        evader[k] = sol.outcome == Outcome.EVADER
+    shared = (time.perf_counter() - t) / len(accelerations)
     out = []
     for a in accelerations:
         t = time.perf_counter()
-        high, low = math.inf, 0.0
+        high = math.inf
         for k in speeds:
+            if evader[k]:
+                continue
             limits = None if math.isinf(a) else Limits(float(a))
-            sol = kpdyn.solve(problem.game(float(k)), limits=limits, evader=problem.evader, h=problem.h)
-            if sol.outcome == Outcome.PURSUERS:
+            if kpdyn.solve(problem.game(float(k)), limits=limits, evader="none").outcome == Outcome.PURSUERS:
                 high = min(high, k)
-            elif sol.outcome == Outcome.EVADER:
-                low = max(low, k)
-        out.append((high, low, len(speeds), time.perf_counter() - t))
+        low = max([k for k in speeds if evader[k]], default=0.0)
+        out.append((high, low, len(speeds), time.perf_counter() - t + shared))
     return out
 
 

@@ -113,6 +113,10 @@ def _study_command(args) -> int:
         start = time.perf_counter()
         ds = study.run(spec, args.scheduler, workers=args.workers, resume=args.resume, overwrite=args.overwrite,
                        progress=not args.quiet)
+        if spec.boundaries is not None:
+            print(f"{spec.name}: {ds.sizes['layout'] * ds.sizes['pursuers']} boundary traces, "
+                  f"{int(ds['probes'].sum())} probes -> {spec.output} ({time.perf_counter() - start:.1f} s)")
+            return 0
         done = int((ds["outcome"] >= 0).sum())
         print(f"{spec.name}: {done} verdict cells, {int(ds['k_high'].notnull().sum())} brackets -> {spec.output} "
               f"({time.perf_counter() - start:.1f} s)")
@@ -123,7 +127,15 @@ def _study_command(args) -> int:
     from .plotting import plot_speed_curves, plot_win_regions
 
     ds = study.open_results(args.results)
-    fig = (plot_win_regions if args.kind == "regions" else plot_speed_curves)(ds)
+    if ds.attrs.get("mode") == "boundaries":
+        if args.kind != "regions":
+            raise InvalidInputError(f"--kind curves needs a grid study; {args.results} holds boundary traces "
+                                    "(plot them with --kind regions)")
+        from .plotting import plot_boundary_study
+
+        fig = plot_boundary_study(ds)
+    else:
+        fig = (plot_win_regions if args.kind == "regions" else plot_speed_curves)(ds)
     out.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(out, dpi=130)
     print(f"{args.kind}: {out}")

@@ -7,7 +7,7 @@ import math
 
 import numpy as np
 
-__all__ = ["plot_region_map"]
+__all__ = ["plot_region_map", "plot_boundary_study"]
 
 # fill colour, hatch, label; the fills differ in lightness too, so the map reads in greyscale
 _PURSUERS = ("#3b6fb6", "//", "pursuers win (certified strategy)")
@@ -104,5 +104,40 @@ def plot_region_map(regions, ax=None, *, inset: bool = True):
         box.set_yticks([])
         box.set_facecolor("white")
         box.set_zorder(6)
+    fig.tight_layout()
+    return fig
+
+
+def _trace_view(ds, i: int, j: int):
+    """The map data of trace `(layout i, pursuers j)` of a boundaries study's dataset."""
+    import xarray as xr
+
+    sel = ds.isel(layout=i, pursuers=j)
+    keep = np.isfinite(sel["acceleration"].values)
+    anchors = sel["anchors"].values
+    anchors = anchors[np.isfinite(anchors).all(axis=1)]
+    return xr.Dataset(
+        {"dimensionless": (("acceleration",), sel["dimensionless"].values[keep]),
+         "k_high": (("acceleration",), sel["k_high"].values[keep]),
+         "k_low": (("acceleration",), sel["k_low"].values[keep]),
+         "anchors": (("anchor", "xy"), anchors)},
+        attrs={"layout": str(ds["layout"].values[i]), "pursuers": int(ds["pursuers"].values[j]),
+               "capture_radius": float(ds.attrs["capture_radius"]), "evader_waits": 1,
+               "kinematic_low": float(sel["kinematic_low"]), "kinematic_high": float(sel["kinematic_high"]),
+               "k_max": float(ds.attrs.get("k_max", 2.0))})
+
+
+def plot_boundary_study(ds):
+    """One win-region map per (layout, pursuers) of a `mode = "boundaries"` study. Returns the figure."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    nl, nm = ds.sizes["layout"], ds.sizes["pursuers"]
+    fig = Figure(figsize=(9.5 * nm, 4.6 * nl))
+    FigureCanvasAgg(fig)
+    axes = fig.subplots(nl, nm, squeeze=False)
+    for i in range(nl):
+        for j in range(nm):
+            plot_region_map(_trace_view(ds, i, j), axes[i, j])
     fig.tight_layout()
     return fig

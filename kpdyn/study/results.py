@@ -170,7 +170,7 @@ def open_results(path):
     except (OSError, ValueError) as exc:
         raise StudyError(f"{path} is not a kpdyn results file: kpdyn plot {expected} "
                          f"({type(exc).__name__}: {str(exc).splitlines()[0] if str(exc) else 'unreadable'})") from None
-    if "outcome" not in out:
+    if "outcome" not in out and out.attrs.get("mode") != "boundaries":
         raise StudyError(f"{path} is not a kpdyn results file (no 'outcome' variable)")
     return out
 

@@ -8,6 +8,7 @@ import time
 
 from ..errors import KpdynError
 from ..outcome import NOT_COMPUTED
+from .boundaries import gather, trace_folder, trace_keys, trace_task
 from .cells import batches, cells, evaluate_batch
 from .certificates import prepare
 from .monotone import close
@@ -71,26 +72,26 @@ def _local_pool(workers: int):
                                initializer=_watch_parent, initargs=(os.getpid(),))
 
 
-def _run_local(study, todo, folder, workers, on_done):
+def _run_local(study, todo, folder, workers, on_done, evaluate):
     from concurrent.futures import FIRST_COMPLETED, wait
 
     if workers == 1:
         for batch in todo:
-            on_done(evaluate_batch(study, batch, folder))
+            on_done(evaluate(study, batch, folder))
         return
     with _local_pool(workers) as pool:
-        pending = {pool.submit(evaluate_batch, study, batch, folder) for batch in todo}
+        pending = {pool.submit(evaluate, study, batch, folder) for batch in todo}
         while pending:
             finished, pending = wait(pending, return_when=FIRST_COMPLETED)
             for future in finished:
                 on_done(future.result())
 
 
-def _run_dask(study, todo, folder, client, on_done):
+def _run_dask(study, todo, folder, client, on_done, evaluate):
     from distributed import as_completed
 
     shared = client.scatter(study, broadcast=True)
-    futures = [client.submit(evaluate_batch, shared, batch, folder, pure=False) for batch in todo]
+    futures = [client.submit(evaluate, shared, batch, folder, pure=False) for batch in todo]
     for future in as_completed(futures):
         on_done(future.result())
         future.release()
@@ -127,11 +128,38 @@ def _complete(study: Study):
         ds = open_results(study.output)
     except (KpdynError, OSError, ValueError):
         return None
-    if ds.attrs.get("study_digest") != study.digest or int((ds["outcome"] == NOT_COMPUTED).sum()):
+    if ds.attrs.get("study_digest") != study.digest:
+        return None
+    if study.boundaries is not None:  # every trace's file is in place
+        files = [study.output.parent / str(f) for f in ds["trace_file"].values.ravel()]
+        return ds if all(str(f.name) and f.exists() for f in files) else None
+    if int((ds["outcome"] == NOT_COMPUTED).sum()):
         return None
     if study.critical_speed and int(ds["k_high"].isnull().sum()):
         return None
     return ds
+
+
+def _keys(study: Study) -> list[tuple]:
+    return trace_keys(study) if study.boundaries is not None else cells(study)
+
+
+def _trace_folder(study: Study):
+    folder = trace_folder(study).resolve()
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise StudyError(f"cannot create the trace folder {str(folder)!r} (beside study.output = "
+                         f"{str(study.output)!r}): {exc.strerror or exc}") from None
+    return folder
+
+
+def _closed_dataset(study: Study, done: dict, out):
+    closure = close(study, done)  # undecided cells above a win (below an evader win), re-checked there
+    for name in closure.unreadable:
+        out.write(f"{study.name}: warning: cannot read the cell certificate {str(study.output.parent / name)!r}; "
+                  f"that cell is not carried to others\n")
+    return to_dataset(study, closure.records)
 
 
 def _start(journal: Journal, study: Study):
@@ -160,8 +188,9 @@ def run(study: Study, client=None, *, workers: int | None = None, resume: bool =
     if not overwrite:
         finished = _complete(study)
         if finished is not None:
-            total = len(cells(study))
-            out.write(f"{study.name}: already complete ({total} cells) -> {study.output}; "
+            total = len(_keys(study))
+            unit = "traces" if study.boundaries is not None else "cells"
+            out.write(f"{study.name}: already complete ({total} {unit}) -> {study.output}; "
                       f"use --overwrite to recompute\n")
             out.flush()
             return finished
@@ -175,9 +204,13 @@ def run(study: Study, client=None, *, workers: int | None = None, resume: bool =
     try:
         if created:
             _start(journal, study)
-        folder = prepare(study, fresh=created)  # the workers write the cell certificates there
-        keys = [k for k in cells(study) if k not in done]
-        todo = sorted(batches(study, keys), key=lambda b: b[0][0] != "bracket")  # long brackets first
+        keys = [k for k in _keys(study) if k not in done]
+        if study.boundaries is not None:
+            folder, todo, evaluate = _trace_folder(study), [[k] for k in keys], trace_task
+        else:
+            folder = prepare(study, fresh=created)  # the workers write the cell certificates there
+            todo = sorted(batches(study, keys), key=lambda b: b[0][0] != "bracket")  # long brackets first
+            evaluate = evaluate_batch
         bar = Progress(len(done) + len(keys), stream=stream, enabled=progress, done=len(done))
 
         def on_done(records):
@@ -188,9 +221,9 @@ def run(study: Study, client=None, *, workers: int | None = None, resume: bool =
 
         if todo:
             if client is not None:
-                _run_dask(study, todo, folder, client, on_done)
+                _run_dask(study, todo, folder, client, on_done, evaluate)
             else:
-                _run_local(study, todo, folder, workers or os.cpu_count() or 1, on_done)
+                _run_local(study, todo, folder, workers or os.cpu_count() or 1, on_done, evaluate)
         bar.update(0)
     except BaseException:
         if created and not done and journal.path.exists():
@@ -199,11 +232,7 @@ def run(study: Study, client=None, *, workers: int | None = None, resume: bool =
     finally:
         if own and client is not None:
             client.close()
-    closure = close(study, done)  # undecided cells above a win (below an evader win), re-checked there
-    for name in closure.unreadable:
-        out.write(f"{study.name}: warning: cannot read the cell certificate {str(study.output.parent / name)!r}; "
-                  f"that cell is not carried to others\n")
-    ds = to_dataset(study, closure.records)
+    ds = gather(study, done) if study.boundaries is not None else _closed_dataset(study, done, out)
     try:
         write_dataset(ds, study.output)
     except OSError as exc:

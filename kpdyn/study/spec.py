@@ -43,7 +43,8 @@ KINEMATIC = math.inf  # the acceleration coordinate of the kinematic row
 
 _KEYS = {
     "study": {"name", "output", "capture_radius", "evader_speed", "tol", "critical_speed", "batch"},
-    "grid": {"pursuers", "speeds", "accelerations", "jerk"},
+    "grid": {"pursuers", "speeds", "accelerations", "jerk", "mode", "rows", "width", "max_rows", "budget", "k_max",
+             "dynamic_evader"},
     "layouts": {"regular", "points", "file", "random", "name"},
 }
 _RANDOM_KEYS = {"n", "seed", "min_separation", "size"}
@@ -51,6 +52,20 @@ _RANDOM_KEYS = {"n", "seed", "min_separation", "size"}
 
 class StudyError(InvalidInputError):
     """A study file that cannot be run; the message names the file, line, key and value."""
+
+
+@dataclass(frozen=True)
+class BoundarySettings:
+    """The tracing options of a `mode = "boundaries"` study (`kpdyn.regions.trace_regions`):
+    initial `rows`, refinement `width` (speed ratio), `max_rows`, `budget` (seconds per trace, or
+    None), the largest speed ratio `k_max`, and whether the position-velocity evader grid is used."""
+
+    rows: int = 5
+    width: float = 0.05
+    max_rows: int = 12
+    budget: float | None = None
+    k_max: float = 2.0
+    dynamic_evader: bool = True
 
 
 @dataclass(frozen=True, eq=False)
@@ -72,6 +87,7 @@ class Study:
     batch: int
     text: str
     jerk: float | None = None  # distance / time^3, for every finite acceleration; None: unbounded
+    boundaries: BoundarySettings | None = None  # mode = "boundaries": trace k_low(a), k_high(a) instead
 
     @property
     def digest(self) -> str:
@@ -247,10 +263,41 @@ def _layouts(where: _Where, layouts, base: Path | None) -> tuple[Layout, ...]:
     return built
 
 
+_BOUNDARY_KEYS = ("rows", "width", "max_rows", "budget", "k_max", "dynamic_evader")
+
+
+def _mode(where: _Where, grid: dict) -> BoundarySettings | None:
+    """Phase 4a: `grid.mode` ("grid", the default, or "boundaries") and the tracing options."""
+    mode = grid.get("mode", "grid")
+    if mode not in ("grid", "boundaries"):
+        where.fail(f"grid.mode must be \"grid\" or \"boundaries\", got {mode!r}", "grid", "mode")
+    if mode == "grid":
+        extra = [key for key in _BOUNDARY_KEYS if key in grid]
+        if extra:
+            where.fail(f"grid.{extra[0]} is a tracing option: it needs grid.mode = \"boundaries\"", "grid", extra[0])
+        return None
+    if "speeds" in grid:
+        where.fail("grid.speeds is not used with grid.mode = \"boundaries\" (the trace chooses the speeds)",
+                   "grid", "speeds")
+    d = BoundarySettings()
+    rows = _number(where, "grid", "rows", grid.get("rows", d.rows), low=0, integer=True)
+    max_rows = _number(where, "grid", "max_rows", grid.get("max_rows", d.max_rows), low=0, integer=True)
+    width = _number(where, "grid", "width", grid.get("width", d.width), low=0.0)
+    budget = grid.get("budget")
+    if budget is not None:
+        budget = float(_number(where, "grid", "budget", budget, low=0.0))
+    k_max = _number(where, "grid", "k_max", grid.get("k_max", d.k_max), low=0.0)
+    dyn = grid.get("dynamic_evader", d.dynamic_evader)
+    if not isinstance(dyn, bool):
+        where.fail(f"grid.dynamic_evader must be true or false, got {dyn!r}", "grid", "dynamic_evader")
+    return BoundarySettings(int(rows), float(width), int(max_rows), budget, float(k_max), dyn)
+
+
 def _grid_axes(where: _Where, grid: dict) -> dict:
     """Phase 4: the [grid] table: pursuer counts, speed ratios (sorted), accelerations (sorted, the
     kinematic row as `inf`, last) and the optional jerk bound; no repeated values."""
-    for key in ("pursuers", "speeds", "accelerations"):
+    boundaries = _mode(where, grid)
+    for key in ("pursuers", "accelerations") + (("speeds",) if boundaries is None else ()):
         if key not in grid:
             where.fail(f"grid.{key} is required", "grid")
     pursuers = grid["pursuers"]
@@ -258,7 +305,7 @@ def _grid_axes(where: _Where, grid: dict) -> dict:
         where.fail(f"grid.pursuers must be a non-empty list of integers >= 1, got {pursuers!r}", "grid", "pursuers")
     for m in pursuers:
         _number(where, "grid", "pursuers", m, low=1, strict=False, integer=True)
-    speeds = _grid(where, "speeds", grid["speeds"], log=False)
+    speeds = _grid(where, "speeds", grid["speeds"], log=False) if boundaries is None else [1.0]
     if not speeds:
         where.fail("grid.speeds is empty", "grid", "speeds")
     for k in speeds:
@@ -280,8 +327,14 @@ def _grid_axes(where: _Where, grid: dict) -> dict:
     for key, values in (("pursuers", pursuers), ("speeds", speeds), ("accelerations", acc)):
         if len(set(values)) != len(values):
             where.fail(f"grid.{key} has repeated values: {values!r}", "grid", key)
+    if boundaries is not None:
+        if jerk is not None:
+            where.fail("grid.jerk is not supported with grid.mode = \"boundaries\"", "grid", "jerk")
+        if not any(math.isfinite(a) for a in acc):
+            where.fail("grid.accelerations needs a finite acceleration with grid.mode = \"boundaries\" (the "
+                       "kinematic row is always traced)", "grid", "accelerations")
     return dict(pursuers=tuple(int(m) for m in pursuers), speeds=tuple(float(k) for k in sorted(speeds)),
-                accelerations=tuple(sorted(acc)), jerk=jerk)
+                accelerations=tuple(sorted(acc)), jerk=jerk, boundaries=boundaries)
 
 
 def parse(text: str, *, path: Path | None = None) -> Study:
