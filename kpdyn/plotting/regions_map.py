@@ -70,7 +70,8 @@ def plot_region_map(regions, ax=None, *, inset: bool = True):
         handles.append(Line2D([], [], color="k", marker="|", ls="none", ms=8, label="traced accelerations"))
         none = ~finite
         if none.any():
-            ax.plot(x[none], np.full(none.sum(), top), "v", color="k", ms=5, clip_on=False, zorder=5, gid="no-win")
+            ax.plot(x[none], np.full(none.sum(), 0.97), "v", color="k", ms=5, zorder=5, gid="no-win",
+                    transform=ax.get_xaxis_transform())  # a mark at the top edge, not a value
             handles.append(Line2D([], [], color="k", marker="v", ls="none", ms=5,
                                   label=f"no pursuer win up to k = {float(ds.attrs['k_max']):g}"))
     if math.isfinite(kin_high):
@@ -98,7 +99,7 @@ def plot_region_map(regions, ax=None, *, inset: bool = True):
     if inset:
         from ..layout import Layout
 
-        box = ax.inset_axes([0.80, 0.04, 0.18, 0.26])
+        box = ax.inset_axes([0.02, 0.62, 0.18, 0.26])  # small a, large k: rarely a boundary there
         plot_layout(Layout(np.asarray(ds["anchors"].values, float), ds.attrs["layout"]), box, numbers=False)
         box.set_xticks([])
         box.set_yticks([])
