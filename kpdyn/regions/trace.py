@@ -11,12 +11,14 @@ wins (a checked evader certificate) and undecided. Two curves bound the undecide
   every `k' <= k`, `a' <= a` (weaker pursuers); the trace carries it downwards after re-checking,
   so `k_low` never increases with `a` either. The kinematic certificate holds at every `a`.
 
-Each row is bisected between what its neighbours prove and suggest: the upper end of a row's
-pursuer search is a neighbour's strategy (re-checked), its lower end a neighbour's uncertified
-probe (a hint only: the synthesis is not monotone, so `high_failed` records the largest
-uncertified probe that bounds the search, from this row or one of larger acceleration). Rows are
-then inserted at the geometric midpoint of the neighbouring pair whose boundaries jump most, until
-every jump is at most `width`, the time budget is spent or `max_rows` is reached.
+Each row is bisected using what its neighbours prove and suggest. On the pursuer side the upper
+end is a neighbour's strategy, re-checked here, and the first probe sits at a neighbour's
+boundary. The lower end is only ever this row's own uncertified probe, or the evader's bound: the
+synthesis is not monotone in `k` or `a`, so a failure elsewhere proves nothing here. On the
+evader side the bisection runs up to this row's pursuer win or to a probe that failed at a smaller
+acceleration (a hint; `low_failed` records it). Rows are then inserted at the geometric midpoint
+of the neighbouring pair whose boundaries jump most, until every jump is at most `width`, the
+time budget is spent or `max_rows` is reached.
 """
 
 from __future__ import annotations
@@ -98,11 +100,11 @@ class RegionRow:
 
     `high` is the smallest certified pursuer win (`inf` if none up to `k_max`), backed by
     `high_solution`; `high_source` says where its strategy was found ("probe" or "carried from
-    a = ..."). `high_failed` is the largest uncertified pursuer probe that bounds the search from
-    below (this row or one with more acceleration; `nan` when the search started at `low`).
-    `low` is the largest certified evader win, backed by `low_certificate` (its `kind`), with
-    `low_source` and `low_failed` (the smallest uncertified evader probe above it, `nan` if
-    none was made)."""
+    a = ..."). `high_failed` is this row's largest uncertified pursuer probe below `high` (`nan`
+    when the bisection ended at the evader's bound). `low` is the largest certified evader win,
+    backed by `low_certificate` (its `kind`), with `low_source` and `low_failed` (the least
+    uncertified evader probe above it, or the search's upper end: a pursuer win, a probe that failed
+    at a smaller acceleration, or `k_max`; `nan` when the grid was not tried)."""
 
     acceleration: float
     high: float
@@ -269,14 +271,20 @@ class _Tracer:
         return bool(checks) and all(c.ok for c in checks)
 
     # -- one row --------------------------------------------------------------------------------
-    def pursuer_side(self, a: float, floor: float, failed_hint: float, known):
-        """`(high, solution, source, failed)` at `a`: bisect between `failed_hint` (a probe not
-        certified at an acceleration >= a, or the evader bound `floor`) and `known`
-        (`(k, solution, source)` of a strategy valid here, or None: scan upwards)."""
+    def pursuer_side(self, a: float, floor: float, guess: float, known):
+        """`(high, solution, source, failed)` at `a`, bisected to `tol` between this row's largest
+        uncertified probe (or the evader bound `floor`) and its least win. The first probe is at
+        `guess` (a neighbour's boundary; `nan`: none), unless `known` (`(k, solution, source)`, a
+        strategy valid here) is already below it; with no win yet, probes step upwards (`tol`, then
+        64 `tol`, doubling) up to `k_max`. `failed` is `nan` when the bisection ended at `floor`."""
         tol = self.p.tol
-        failed = max(floor, failed_hint) if not math.isnan(failed_hint) else floor
-        start_failed = failed if not math.isnan(failed_hint) and failed_hint >= floor else math.nan
-        best = known
+        failed, start_failed, best = floor, math.nan, known
+        if not math.isnan(guess) and floor < guess <= self.p.k_max and (best is None or guess < best[0]):
+            sol = self.pursuer_probe(guess, a)
+            if sol is not None:
+                best = (guess, sol, "probe")
+            elif best is None or guess > failed:
+                failed = start_failed = guess
         if best is None:
             step = tol
             k = failed + step
@@ -285,7 +293,7 @@ class _Tracer:
                 if sol is not None:
                     best = (k, sol, "probe")
                     break
-                failed, start_failed = k, k
+                failed = start_failed = k
                 step = 64 * tol if step == tol else 2 * step
                 k = min(failed + step, self.p.k_max) if failed < self.p.k_max else math.inf
             if best is None:
@@ -396,17 +404,12 @@ def trace_regions(problem: RegionsProblem, accelerations=(0.25, 1000.0), *, rows
 
     t0 = time.perf_counter()
     table: dict[float, RegionRow] = {}
-    # pursuer side, largest acceleration first: each row's failures bound the next one's search
+    # pursuer side, largest acceleration first: each row's first probe is the previous boundary
     highs = {}
-    failed_hint = math.nan
+    guess = math.nan
     for a in sorted(initial, reverse=True):
-        highs[a] = tracer.pursuer_side(a, floor, failed_hint, None)
-        failed_hint = highs[a][3] if not math.isnan(highs[a][3]) else failed_hint
-        if math.isinf(highs[a][0]):  # no win here: none is expected with even less acceleration
-            for b in sorted(initial, reverse=True):
-                if b < a:
-                    highs[b] = (math.inf, None, f"no win up to k = {problem.k_max:g} at a = {a:g}", highs[a][3])
-            break
+        highs[a] = tracer.pursuer_side(a, floor, guess, None)
+        guess = highs[a][0] if math.isfinite(highs[a][0]) else math.nan
     # evader side, largest acceleration first: each certificate is carried down after a re-check
     for a in sorted(initial, reverse=True):
         high, sol, source, hfailed = highs[a]
@@ -466,11 +469,7 @@ def _between(tracer: _Tracer, problem: RegionsProblem, floor: float, lower: Regi
     known = None
     if lower.high_solution is not None and tracer.strategy_holds(lower.high_solution, lower.high, a):
         known = (lower.high, lower.high_solution, _source_at(lower, "high"))
-    if known is None and math.isinf(lower.high) and math.isinf(upper.high):
-        high = (math.inf, None, f"no win up to k = {problem.k_max:g} at a = {upper.acceleration:g}",
-                upper.high_failed)
-    else:
-        high = tracer.pursuer_side(a, floor, upper.high_failed, known)
+    high = tracer.pursuer_side(a, floor, upper.high if math.isfinite(upper.high) else math.nan, known)
     known_low = (upper.low, upper.low_certificate, _source_at(upper, "low"))
     _require_low(tracer, known_low, floor, a)
     low, cert, source, lfailed = tracer.evader_side(a, known_low, high[0], lower.low_failed)
