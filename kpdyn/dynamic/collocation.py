@@ -387,10 +387,23 @@ def _raised(m, exc):
     return Trajectory.failed(m, f"collocation solver raised {type(exc).__name__}: {exc}", METHOD)
 
 
-def _solve(move, T_fixed, warm):
-    """One IPOPT solve (free time if `T_fixed` is None) of `move`, re-simulated."""
-    x0, y, w, s, N, v, a = move.x0, move.y, move.w, move.s, move.N, move.v, move.a
-    m = len(x0)
+@dataclass(frozen=True, eq=False)
+class _Scaling:
+    """The units of one NLP: `Ts` (time units) is its unit of time, `L` (distance units) its unit of
+    length, `c (2,)` its origin; `vbar = v Ts / L`, `abar = a Ts^2 / L` the bounds in those units.
+    `T_ref` (time units) brakes every pursuer, then moves it straight from rest."""
+
+    T_ref: float
+    L: float
+    Ts: float
+    c: np.ndarray
+    vbar: float
+    abar: float
+
+
+def _scaling(move, T_fixed) -> _Scaling:
+    """Units of the NLP for `move`: time `T_fixed` if given, else `T_ref`; length the longest move or braking distance."""
+    x0, y, w, v, a = move.x0, move.y, move.w, move.v, move.a
     wn = np.linalg.norm(w, axis=1)
     brake = wn * wn / (2 * a)
     reach = np.linalg.norm(y - x0 - w * (brake / np.maximum(wn, 1e-300))[:, None], axis=1)
@@ -398,33 +411,56 @@ def _solve(move, T_fixed, warm):
     L = float(max(np.linalg.norm(y - x0, axis=1).max(), brake.max()))
     L = L if L > 0 else v * v / a
     Ts = T_fixed if T_fixed is not None else T_ref
-    c = x0.mean(axis=0)
-    vbar, abar = v * Ts / L, a * Ts * Ts / L
-    pairs = m * (m - 1) // 2 if s is not None else 0
-    sides = tuple(0 if p is None else len(p[1]) for p in move.polygons)
-    key = (m, N, move.norm, T_fixed is None, s is not None, sides)
-    try:
-        blocks = _solver(key, 0)[1]
-    except RuntimeError as exc:  # CasADi raises RuntimeError when it cannot build the NLP
-        return _raised(m, exc)
-    T0 = T_fixed if T_fixed is not None else (warm.duration if warm is not None else T_ref * N / (N - 1))
+    return _Scaling(T_ref, L, Ts, x0.mean(axis=0), v * Ts / L, a * Ts * Ts / L)
+
+
+def _initial_guess(move, T_fixed, warm, sc) -> np.ndarray:
+    """The packed, scaled initial guess (variables in `_build`'s order) over `T_fixed`, the warm start's
+    duration or `T_ref N / (N - 1)` (time units), pushed apart to the separation."""
+    x0, y, w, s, N, v, a = move.x0, move.y, move.w, move.s, move.N, move.v, move.a
+    m, Ts, L, c = len(x0), sc.Ts, sc.L, sc.c
+    T0 = T_fixed if T_fixed is not None else (warm.duration if warm is not None else sc.T_ref * N / (N - 1))
     Xg, Vg, Ug = _guess(x0, y, w, T0, N, warm, v, a)
-    Xg, Hg = _separate(Xg, [(i, j) for i in range(m) for j in range(i + 1, m)] if pairs else [], s or 0.0)
-    free, inf, t0 = T_fixed is None, np.inf, T0 / Ts
-    guess = _pack(*([t0 * t0] if free else []), (Xg[:, 1:-1] - c) / L, Vg[:, 1:-1] * t0 * Ts / L,
-                  Ug * (t0 * Ts) ** 2 / L, Hg)
-    lbx = _pack(*([(0.5 * move.lower / Ts) ** 2] if free else []),
+    Xg, Hg = _separate(Xg, [(i, j) for i in range(m) for j in range(i + 1, m)] if s is not None else [], s or 0.0)
+    t0 = T0 / Ts
+    return _pack(*([t0 * t0] if T_fixed is None else []), (Xg[:, 1:-1] - c) / L, Vg[:, 1:-1] * t0 * Ts / L,
+                 Ug * (t0 * Ts) ** 2 / L, Hg)
+
+
+def _bounds(move, free, sc, blocks):
+    """`lbx, ubx` of the variables and `lbg, ubg` of the constraint `blocks`, in the units of `sc`.
+
+    Only `theta` (free time) is bounded, by `(lower / 2)^2` (scaled) from below: it keeps `theta` away
+    from 0, where the acceleration rows divide by it.
+    Per pursuer there are `2 (N-1)` interior positions, `2 (N-1)` interior nu and `2 N` alpha,
+    `2 (3N - 2)` in all, and `2 N` normal components per separated pair.
+    """
+    m, N, inf = len(move.x0), move.N, np.inf
+    pairs = m * (m - 1) // 2 if move.s is not None else 0
+    lbx = _pack(*([(0.5 * move.lower / sc.Ts) ** 2] if free else []),
                 np.full(2 * m * (3 * N - 2) + 2 * pairs * N, -inf))
     ubx = np.full(len(lbx), inf)
     bounds = {"dynamics": (0.0, 0.0), "speed": (-inf, 0.0), "acceleration": (-inf, 0.0),
-              "separation": ((s or 0.0) / L, inf), "separation normal": (-inf, 1.0)}
+              "separation": ((move.s or 0.0) / sc.L, inf), "separation normal": (-inf, 1.0)}
     for j, p in enumerate(move.polygons):
         if p is not None:
-            bounds[f"keep_inside[{j}]"] = (-inf, np.tile((p[1] - p[0] @ c) / L, 2 * N - 1))
+            bounds[f"keep_inside[{j}]"] = (-inf, np.tile((p[1] - p[0] @ sc.c) / sc.L, 2 * N - 1))
     lbg = _pack(*[np.broadcast_to(bounds[name][0], size) for name, size in blocks])
     ubg = _pack(*[np.broadcast_to(bounds[name][1], size) for name, size in blocks])
-    par = _pack(*([] if free else [1.0]), vbar, abar, (x0 - c) / L, w * Ts / L, (y - c) / L,
-                *[p[0].ravel(order="F") for p in move.polygons if p is not None])
+    return lbx, ubx, lbg, ubg
+
+
+def _parameters(move, free, sc) -> np.ndarray:
+    """The packed parameter vector of `_build` (`theta = 1` if fixed, bounds, ends, start velocities,
+    polygon normals) in the units of `sc`."""
+    x0, y, w, c, L = move.x0, move.y, move.w, sc.c, sc.L
+    return _pack(*([] if free else [1.0]), sc.vbar, sc.abar, (x0 - c) / L, w * sc.Ts / L, (y - c) / L,
+                 *[p[0].ravel(order="F") for p in move.polygons if p is not None])
+
+
+def _run_ipopt(key, m, guess, lbx, ubx, lbg, ubg, par):
+    """IPOPT with each option set of `ATTEMPTS` in turn until one succeeds: `(solution, success, status)`,
+    or the unverified Trajectory if CasADi raised."""
     status = ""
     for attempt in range(len(ATTEMPTS)):
         try:  # a later attempt builds its own NLP the first time
@@ -437,9 +473,32 @@ def _solve(move, T_fixed, warm):
                   f"{stats.get('return_status')} after {stats.get('iter_count')} iterations"
         if stats.get("success"):
             break
-    theta, alpha = _accelerations(sol["x"], m, N, free)
-    T = T_fixed if T_fixed is not None else float(math.sqrt(max(theta, 0.0)) * Ts)
-    U = alpha * (L / (T * T))
+    return sol, bool(stats.get("success")), status
+
+
+def _unscaled(z, move, T_fixed, sc):
+    """The duration `T` (time units) and accelerations `U (m, N, 2)` (physical units) of solution vector `z`."""
+    theta, alpha = _accelerations(z, len(move.x0), move.N, T_fixed is None)
+    T = T_fixed if T_fixed is not None else float(math.sqrt(max(theta, 0.0)) * sc.Ts)
+    return T, alpha * (sc.L / (T * T))
+
+
+def _solve(move, T_fixed, warm):
+    """One IPOPT solve (free time if `T_fixed` is None) of `move`, re-simulated."""
+    m, free = len(move.x0), T_fixed is None
+    sc = _scaling(move, T_fixed)
+    sides = tuple(0 if p is None else len(p[1]) for p in move.polygons)
+    key = (m, move.N, move.norm, free, move.s is not None, sides)
+    try:
+        blocks = _solver(key, 0)[1]
+    except RuntimeError as exc:  # CasADi raises RuntimeError when it cannot build the NLP
+        return _raised(m, exc)
+    guess = _initial_guess(move, T_fixed, warm, sc)
+    run = _run_ipopt(key, m, guess, *_bounds(move, free, sc, blocks), _parameters(move, free, sc))
+    if isinstance(run, Trajectory):
+        return run
+    sol, success, status = run
+    T, U = _unscaled(sol["x"], move, T_fixed, sc)
     if not (np.isfinite(T) and T > 0 and np.all(np.isfinite(U))):
         return Trajectory.failed(m, f"{status}: a non-finite solution", METHOD)
-    return move.verdict(U, T, status, bool(stats.get("success")))
+    return move.verdict(U, T, status, success)

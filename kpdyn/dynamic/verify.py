@@ -95,11 +95,121 @@ class VerifyReport:
 
 
 def _brake(speed: float, limits: Limits) -> float:
+    """Braking time (time units) from `speed` to rest under `limits`; 0 at rest."""
     return 0.0 if speed <= 0 else stopping_time(speed, limits)
 
 
 def _peak(d: float, v: float, a: float) -> float:
+    """Peak speed of a rest-to-rest move over `d` at speed cap `v` and acceleration `a` (no jerk)."""
     return min(v, math.sqrt(a * d))
+
+
+@dataclass(frozen=True, eq=False)
+class _Capped:
+    """The game and limits the strategy plays under its caps, with memoised inner regions.
+
+    `speed`, `acceleration` and `creep` are the resolved caps (distance / time units); `game`
+    carries `speed`, `limits` the capped acceleration with the jerk bound, `plain` the capped
+    acceleration alone (regions model double integrators; the jerk bound enters the move times).
+    """
+
+    game: Game
+    limits: Limits
+    plain: Limits
+    speed: float
+    acceleration: float
+    creep: float
+    inner: dict = field(default_factory=dict)
+
+    def inner_margin(self, s: int, t: int, point, delay: float) -> float:
+        """Margin (distance units) of `point` in the inner region of lane `s -> t` for a braking `delay` (time units)."""
+        key = (s, round(delay, 15))
+        if key not in self.inner:
+            self.inner[key] = inner_lanes(self.game, self.plain, self.game.layout.lanes_from(s), delay=delay)
+        ls = self.inner[key]
+        li = int(np.flatnonzero(ls.targets == t)[0])
+        return float(margins(ls, np.asarray(point, float))[li])
+
+    def move_time(self, d: float) -> float:
+        """Least rest-to-rest time (time units) over distance `d` at the capped speed and limits."""
+        return float(rest_to_rest_time(d, self.speed, self.limits))
+
+
+@dataclass(frozen=True, eq=False)
+class _NodeMove:
+    """The pursuers' move at a node: from `x` to `y` `(m, 2)`, `lengths (m,)` in distance units,
+    braking `delays` (time units) from each move's peak speed; `kind` names the hold rows."""
+
+    anchor: int
+    kind: str
+    x: np.ndarray
+    y: np.ndarray
+    lengths: np.ndarray
+    delays: list
+
+
+def _capped(game: Game, limits: Limits, strategy: Strategy) -> _Capped:
+    """Check that the game and limits allow the strategy's caps, and play them."""
+    problem = strategy.caps.violation(game.pursuer_speed, limits.max_acceleration)
+    if problem:
+        raise InvalidInputError(f"strategy.caps do not fit the game and limits: {problem}")
+    v, a, u = strategy.caps.resolve(game.pursuer_speed, limits.max_acceleration)
+    return _Capped(game.with_speed(v), Limits(a, limits.max_jerk, limits.norm), Limits(a), v, a, u)
+
+
+def _node_move(c: _Capped, nodes, node) -> _NodeMove | None:
+    """The node's reposition, or close-in walk (None if a pursuer is already within the capture radius)."""
+    s, x = node.anchor, np.asarray(node.positions, float)
+    if node.reposition is None:
+        y, kind = walk_points(c.game, s, x), "formation"
+        if np.min(np.hypot(*(x - c.game.layout.anchors[s]).T)) <= c.game.capture_radius:
+            return None
+    else:
+        y, kind = np.asarray(nodes[node.reposition].positions, float), "reposition"
+    lengths = np.hypot(*(y - x).T)
+    delays = [_brake(_peak(d, c.creep, c.acceleration), c.limits) for d in lengths]
+    return _NodeMove(s, kind, x, y, lengths, delays)
+
+
+def _edge_row(c: _Capped, idx: int, move: _NodeMove, t: int, z_id: int, z: np.ndarray) -> EdgeRow:
+    """The response edge from node `idx` to node `z_id` (positions `z`) on lane `anchor -> t`; times in time units."""
+    x, y, s = move.x, move.y, move.anchor
+    far = np.maximum(np.hypot(*(x - z).T), np.hypot(*(y - z).T))
+    T = c.game.pass_time(s, t)
+    dyn = max(move.delays[j] + c.move_time(far[j]) for j in range(len(x)))
+    method = "ruckig" if c.limits.max_jerk is not None else "closed form"
+    return EdgeRow("response", idx, z_id, (s, t), T, float(far.max()) / c.speed, dyn, T - dyn, method)
+
+
+def _hold_row(c: _Capped, idx: int, move: _NodeMove, t: int) -> HoldRow:
+    """The best-placed pursuer's hold of the unanswered lane `anchor -> t` at node `idx`; margins in distance units."""
+    x, y, s = move.x, move.y, move.anchor
+    lane = next(l for l in c.game.layout.lanes_from(s) if l.target == t)
+    best = None
+    for j in range(len(x)):
+        rest = float(lane_margin_from_rest(c.game, c.plain, lane, x[j]))
+        move_margin = (min(c.inner_margin(s, t, x[j], move.delays[j]), c.inner_margin(s, t, y[j], move.delays[j]))
+                       if move.lengths[j] > 0 else float("nan"))
+        row = HoldRow(move.kind, idx, (s, t), j, rest, move_margin)
+        score = min(rest, move_margin) if move.lengths[j] > 0 else rest
+        if best is None or score > best[0]:
+            best = (score, row)
+    return best[1]
+
+
+def _first_failure(edges, holds, nodes) -> str | None:
+    """The message for the failing edge (else hold) at the lowest-ranked node, or None if all pass."""
+    bad_edges = [e for e in edges if not e.ok]
+    bad_holds = [h for h in holds if not h.ok]
+    if bad_edges:
+        e = min(bad_edges, key=lambda e: (nodes[e.node].rank, e.node))
+        return (f"response edge node {e.node} -> node {e.to} on lane {e.lane[0]}->{e.lane[1]}: needs "
+                f"{e.dynamic_time:.6g} > pass time {e.pass_time:.6g} (short by {-e.slack:.3g})")
+    if bad_holds:
+        h = min(bad_holds, key=lambda h: (nodes[h.node].rank, h.node))
+        return (f"{h.kind} node {h.node}: lane {h.lane[0]}->{h.lane[1]} not held by pursuer {h.pursuer} "
+                f"(rest margin {h.rest_margin:.3g}, move margin {h.move_margin:.3g})")
+    return None
 
 
 def verify(game: Game, limits: Limits, strategy) -> VerifyReport:
@@ -110,71 +220,20 @@ def verify(game: Game, limits: Limits, strategy) -> VerifyReport:
         raise InvalidInputError(f"strategy must be a kpdyn Strategy (e.g. kpdyn.solve(game).strategy), got "
                                 f"{type(strategy).__name__}")
     t0 = time.perf_counter()
-    problem = strategy.caps.violation(game.pursuer_speed, limits.max_acceleration)
-    if problem:
-        raise InvalidInputError(f"strategy.caps do not fit the game and limits: {problem}")
-    v, a, u = strategy.caps.resolve(game.pursuer_speed, limits.max_acceleration)
-    game = game.with_speed(v)
-    limits = Limits(a, limits.max_jerk, limits.norm)
-    layout = game.layout
-    p = layout.anchors
+    c = _capped(game, limits, strategy)
     nodes = strategy.nodes
-    plain = Limits(a)  # regions model double integrators; the jerk bound enters the move times
     edges, holds = [], []
-    inner_cache: dict = {}
-
-    def inner_margin(s, t, point, delay):
-        key = (s, round(delay, 15))
-        if key not in inner_cache:
-            inner_cache[key] = inner_lanes(game, plain, layout.lanes_from(s), delay=delay)
-        ls = inner_cache[key]
-        li = int(np.flatnonzero(ls.targets == t)[0])
-        return float(margins(ls, np.asarray(point, float))[li])
-
-    def move_time(d):
-        return float(rest_to_rest_time(d, v, limits))
-
     for idx, node in enumerate(nodes):
-        s, x = node.anchor, np.asarray(node.positions, float)
-        out = [t for t in range(layout.n) if t != s]
-        if node.reposition is None:
-            y, kind = walk_points(game, s, x), "formation"
-            if np.min(np.hypot(*(x - p[s]).T)) <= game.capture_radius:
+        move = _node_move(c, nodes, node)
+        if move is None:
+            continue
+        for t in range(c.game.layout.n):
+            if t == node.anchor:
                 continue
-        else:
-            y, kind = np.asarray(nodes[node.reposition].positions, float), "reposition"
-        lengths = np.hypot(*(y - x).T)
-        delays = [_brake(_peak(d, u, a), limits) for d in lengths]
-        for t in out:
             z_id = node.responses.get(t)
             if z_id is not None:
-                z = np.asarray(nodes[z_id].positions, float)
-                far = np.maximum(np.hypot(*(x - z).T), np.hypot(*(y - z).T))
-                T = game.pass_time(s, t)
-                dyn = max(delays[j] + move_time(far[j]) for j in range(len(x)))
-                edges.append(EdgeRow("response", idx, z_id, (s, t), T, float(far.max()) / v, dyn, T - dyn, "ruckig"
-                                     if limits.max_jerk is not None else "closed form"))
-                continue
-            lane = next(l for l in layout.lanes_from(s) if l.target == t)
-            best = None
-            for j in range(len(x)):
-                rest = float(lane_margin_from_rest(game, plain, lane, x[j]))
-                move = (min(inner_margin(s, t, x[j], delays[j]), inner_margin(s, t, y[j], delays[j]))
-                        if lengths[j] > 0 else float("nan"))
-                row = HoldRow(kind, idx, (s, t), j, rest, move)
-                score = min(rest, move) if lengths[j] > 0 else rest
-                if best is None or score > best[0]:
-                    best = (score, row)
-            holds.append(best[1])
-    bad_edges = [e for e in edges if not e.ok]
-    bad_holds = [h for h in holds if not h.ok]
-    first = None
-    if bad_edges:
-        e = min(bad_edges, key=lambda e: (nodes[e.node].rank, e.node))
-        first = (f"response edge node {e.node} -> node {e.to} on lane {e.lane[0]}->{e.lane[1]}: needs "
-                 f"{e.dynamic_time:.6g} > pass time {e.pass_time:.6g} (short by {-e.slack:.3g})")
-    elif bad_holds:
-        h = min(bad_holds, key=lambda h: (nodes[h.node].rank, h.node))
-        first = (f"{h.kind} node {h.node}: lane {h.lane[0]}->{h.lane[1]} not held by pursuer {h.pursuer} "
-                 f"(rest margin {h.rest_margin:.3g}, move margin {h.move_margin:.3g})")
+                edges.append(_edge_row(c, idx, move, t, z_id, np.asarray(nodes[z_id].positions, float)))
+            else:
+                holds.append(_hold_row(c, idx, move, t))
+    first = _first_failure(edges, holds, nodes)
     return VerifyReport(first is None, tuple(edges), tuple(holds), first, {"verify": time.perf_counter() - t0})
