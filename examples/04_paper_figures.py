@@ -1,6 +1,6 @@
 """The paper's figures, redrawn from kpdyn's certified results.
 
-    python examples/04_paper_figures.py --out DIR
+    python examples/04_paper_figures.py --out DIR [--quick]
 
 figure1.png: the pentagon with two pursuers at k = 0.32 (paper, Figure 1): the hub of the
 certified strategy (blue: the cut formation {2, 3} | {0, 1, 4}), where the pursuers walk when
@@ -8,7 +8,8 @@ the ball rests at anchor 0 (red), at anchor 2 (yellow), and the reply to the pas
 blue). formations_*.png: formations against i = ceil(n/2) .. 1 adjacent anchors (the paper's
 Figures 2-5) and the exact bottleneck transitions between consecutive ones. The formations are
 kpdyn's largest-margin representatives, so the transition lengths are not a feasibility test
-(the certified strategies choose other points); `solve` is the test.
+(the certified strategies choose other points); `solve` is the test. `--quick`: figure 1 and the
+pentagon's formations only.
 """
 
 import argparse
@@ -93,10 +94,13 @@ def formation_row(spec, m, k, out: Path, figure):
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser()
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", required=True, type=Path)
     ap.add_argument("--cases", default=",".join(c[0] for c in CASES))
+    ap.add_argument("--quick", action="store_true", help="figure 1 and the pentagon's formations only (--cases regular:5)")
     args = ap.parse_args(argv)
+    if args.quick:
+        args.cases = CASES[0][0]
     args.out.mkdir(parents=True, exist_ok=True)
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure

@@ -1,10 +1,11 @@
 """Certified strategies played against random, greedy and adversarial evaders.
 
-    python examples/05_adversarial_play.py [--depth 3] [--samples 4] [--max-passes 100]
+    python examples/05_adversarial_play.py [--depth 3] [--samples 4] [--max-passes 100] [--quick]
 
 Each row: a strategy certified at `certified k`, played in a game with pursuer speed `k`. Played
 at its own speed it captures every evader; played below it (the pentagon strategy certified at
-0.35 in a game at 0.25, under the corollary's bound 0.309) the adversary finds an escape.
+0.35 in a game at 0.25, under the corollary's bound 0.309) the adversary finds an escape. `--quick`: the square only, adversary
+depth 2 with 2 departure samples.
 """
 
 import argparse
@@ -54,12 +55,15 @@ def table(rows):
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser()
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--depth", type=int, default=3)
     ap.add_argument("--samples", type=int, default=4)
     ap.add_argument("--max-passes", type=int, default=100)
     ap.add_argument("--cases", default=",".join(c[0] for c in CASES), help="comma-separated labels")
+    ap.add_argument("--quick", action="store_true", help="the square only, depth 2, 2 samples (overrides those options)")
     args = ap.parse_args(argv)
+    if args.quick:
+        args.cases, args.depth, args.samples = "square", 2, 2
     wanted = set(args.cases.split(","))
     rows = []
     for case in CASES:
