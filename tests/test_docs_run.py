@@ -55,6 +55,7 @@ QUICK = {
         "kpdyn critical-speed --layout regular:3 --pursuers 1 --capture-radius 0.05 --tol 0.01",
     "kpdyn verify --slack": VERIFY + " --slack 1e-3",
     "kpdyn sweep": "kpdyn sweep --help",
+    "kpdyn sweep examples/<file> --workers 2": "kpdyn sweep examples/quick_dynamic_pentagon.toml --workers 2",
     "kpdyn check": "kpdyn check --help",
     "kpdyn plot RESULTS.nc --out regions.png [--kind curves]": "kpdyn plot RESULTS.nc --out regions.png",
     # the pentagon-hexagon sweep is NOT_RUN: its figures are drawn from the four-cell study instead
