@@ -196,7 +196,8 @@ def test_every_example_runs_quick_or_with_its_defaults(script, workspace):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("script", [p for p in EXAMPLES if _quick(p) and p.stem != "03_dynamic_speed_curve"],
+@pytest.mark.parametrize("script", [p for p in EXAMPLES if _quick(p) and p.stem != "03_dynamic_speed_curve"
+                                    and f"python examples/{p.name}" not in SLOW],  # run once, not twice
                          ids=lambda p: p.stem)  # 03's defaults: NOT_RUN above
 def test_examples_with_a_quick_mode_run_with_their_defaults(script, workspace):
     _run([sys.executable, str(script), *_example_args(script, workspace)], workspace, timeout=3600)
