@@ -55,6 +55,7 @@ QUICK = {
         "kpdyn critical-speed --layout regular:3 --pursuers 1 --capture-radius 0.05 --tol 0.01",
     "kpdyn verify --slack": VERIFY + " --slack 1e-3",
     "kpdyn sweep": "kpdyn sweep --help",
+    "kpdyn regions": "kpdyn regions --help",
     "kpdyn sweep examples/<file> --workers 2": "kpdyn sweep examples/quick_dynamic_pentagon.toml --workers 2",
     "kpdyn check": "kpdyn check --help",
     "kpdyn plot RESULTS.nc --out regions.png [--kind curves]": "kpdyn plot RESULTS.nc --out regions.png",
@@ -71,18 +72,36 @@ QUICK = {
         "python examples/03_dynamic_speed_curve.py --quick --out k_star.png",
     "kpdyn sweep examples/study_dynamic_pentagon.toml --workers 1":  # 2 of its 39 cells
         "kpdyn sweep examples/quick_dynamic_pentagon.toml --workers 1",
+    # boundary traces: the triangle from two rows, the kinematic evader only
+    "kpdyn regions --layout regular:3 --pursuers 1 --capture-radius 0.05 --accelerations 2:100 --rows 3 --tol 0.02 "
+    "--plot tri.png": "kpdyn regions --layout regular:3 --pursuers 1 --capture-radius 0.05 --accelerations 3:30 "
+                      "--rows 2 --max-rows 2 --tol 0.05 --no-dynamic-evader --plot tri.png",
+    "kpdyn regions --layout regular:4 --pursuers 1 --capture-radius 0.05 --accelerations 0.25:1000":
+        "kpdyn regions --layout regular:4 --pursuers 1 --capture-radius 0.05 --accelerations 5:50 --rows 2 "
+        "--max-rows 2 --tol 0.05 --no-dynamic-evader",
+    "kpdyn sweep examples/study_regions.toml": "kpdyn sweep examples/quick_regions.toml",
+    "kpdyn plot examples/results/regions.nc --out maps.png": "kpdyn plot examples/results/quick_regions.nc --out maps.png",
 }
 SLOW = {  # run as written, in the slow suite only
     "kpdyn critical-speed --layout regular:5 --pursuers 1",
     "kpdyn curve --layout regular:4 --pursuers 1 --capture-radius 0.02 --accelerations 50,100,1e3,1e4",
     "python examples/01_reproduce_brackets.py",  # six brackets, minutes
     "kpdyn sweep examples/study_dynamic_pentagon.toml --workers 1",  # 39 cells, 1-3 minutes
+    "kpdyn regions --layout regular:3 --pursuers 1 --capture-radius 0.05 --accelerations 2:100 --rows 3 --tol 0.02 "
+    "--plot tri.png",  # about a minute with the position-velocity grid
+    "kpdyn sweep examples/study_regions.toml",  # two traces, about 2 minutes
 }
 NOT_RUN = {  # times on 2 shared cores
     "python examples/01_reproduce_brackets.py --cases 11:5": "hours: 3-8 minutes a probe (README)",
     "kpdyn sweep examples/study_pentagon_hexagon.toml": "1080 cells: hours on 2 cores (README, Studies)",
     "kpdyn sweep STUDY.toml --scheduler tcp://host:8786": "needs a running dask.distributed scheduler",
     "python examples/03_dynamic_speed_curve.py --out k_star.png": "six brackets of the pentagon, m = 2: over half an hour",
+    "kpdyn regions --layout regular:4 --pursuers 1 --capture-radius 0.05 --accelerations 0.25:1000":
+        "the square's trace with the position-velocity grid: about 45 minutes (docs/win-regions.md)",
+    "kpdyn regions --layout regular:4 --pursuers 1 --capture-radius 0.05 --accelerations 0.25:1000 --out square.nc "
+    "--plot square.png": "the same trace, about 45 minutes",
+    "kpdyn regions --layout regular:5 --pursuers 2 --capture-radius 0.05 --accelerations 0.25:1000 --out pentagon.nc "
+    "--plot pentagon.png": "the pentagon's trace, m = 2: about 25 minutes",
 }
 EXIT = {  # the exit status a command is shown for, where it is not 0
     VERIFY: 1,  # the README shows how a kinematic strategy fails at a = 10: exit 1, naming the first failure
@@ -150,6 +169,12 @@ def workspace(tmp_path_factory):
     quick = re.sub(r"(?m)^accelerations = .*$", 'accelerations = [5, "kinematic"]', quick)
     assert quick.count("speeds = [1.5]") == 1 and quick.count('[5, "kinematic"]') == 1
     (root / "examples" / "quick_dynamic_pentagon.toml").write_text(quick)
+    regions = (ROOT / "examples" / "study_regions.toml").read_text()
+    quick = regions.replace("rows = 3", "rows = 2").replace("max_rows = 6", "max_rows = 2")
+    quick = quick.replace("[[layouts]]\nregular = 4\n", "").replace("results/regions.nc", "results/quick_regions.nc")
+    assert "max_rows = 2" in quick and "regular = 4" not in quick and "quick_regions.nc" in quick
+    (root / "examples" / "quick_regions.toml").write_text(quick)
+    _run(_argv("kpdyn sweep examples/quick_regions.toml --workers 1 --quiet"), root)  # the map's results
     _run(_argv("kpdyn sweep STUDY.toml --workers 1 --quiet"), root)
     _run(_argv(TINY_SOLVE), root)
     shutil.copy(root / "s.json", root / "FILE")
