@@ -14,6 +14,10 @@ from kpdyn.dynamic.solve import solve
 from kpdyn.kinematic.checker import intercepts
 from kpdyn.kinematic.strategy import Tolerances
 
+from .._strategy_edits import first as _first
+from .._strategy_edits import replace_node as _replace
+from .._strategy_edits import where as _where
+
 PENTAGON = kpdyn.regular_polygon(5)
 
 
@@ -33,21 +37,6 @@ def creeping():
     sol = solve(game, limits, evader="none")
     assert sol.outcome == "pursuers"
     return sol.game, limits, sol.strategy
-
-
-def _where(strategy, i):
-    node = strategy.nodes[i]
-    return f"node {i} (anchor {node.anchor}, rank {node.rank})"
-
-
-def _replace(strategy, i, **changes):
-    nodes = list(strategy.nodes)
-    nodes[i] = dataclasses.replace(nodes[i], **changes)
-    return dataclasses.replace(strategy, nodes=tuple(nodes))
-
-
-def _first(strategy, pred):
-    return next(i for i, node in enumerate(strategy.nodes) if pred(node))
 
 
 def _violations(game, limits, strategy):

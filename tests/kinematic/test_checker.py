@@ -11,6 +11,10 @@ import kpdyn
 from kpdyn.kinematic.checker import check_strategy, intercepts
 from kpdyn.kinematic.strategy import Caps, Strategy, StrategyNode
 
+from .._strategy_edits import first as _first
+from .._strategy_edits import replace_node as _replace
+from .._strategy_edits import where as _where
+
 PENTAGON = kpdyn.regular_polygon(5)
 
 
@@ -20,21 +24,6 @@ def solved(request):
     sol = kpdyn.solve(kpdyn.Game(PENTAGON, m, k))
     assert sol.outcome == "pursuers"
     return sol.game, sol.strategy
-
-
-def _where(strategy, i):
-    node = strategy.nodes[i]
-    return f"node {i} (anchor {node.anchor}, rank {node.rank})"
-
-
-def _replace(strategy, i, **changes):
-    nodes = list(strategy.nodes)
-    nodes[i] = dataclasses.replace(nodes[i], **changes)
-    return dataclasses.replace(strategy, nodes=tuple(nodes))
-
-
-def _first(strategy, pred):
-    return next(i for i, node in enumerate(strategy.nodes) if pred(node))
 
 
 def _violations(game, strategy):
