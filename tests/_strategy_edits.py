@@ -19,3 +19,14 @@ def replace_node(strategy, i, **changes):
 def first(strategy, pred):
     """Index of the first node satisfying `pred`."""
     return next(i for i, node in enumerate(strategy.nodes) if pred(node))
+
+
+def drop_a_response(strategy):
+    """`(broken, i, s, t, responses)`: the first node with responses loses its answer to lane
+    `s -> t`; `responses` is the node's remaining map (a dict, to edit further)."""
+    i = first(strategy, lambda nd: nd.responses)
+    s = strategy.nodes[i].anchor
+    responses = dict(strategy.nodes[i].responses)
+    t = next(iter(responses))
+    del responses[t]
+    return replace_node(strategy, i, responses=responses), i, s, t, responses

@@ -14,6 +14,7 @@ from kpdyn.dynamic.solve import solve
 from kpdyn.kinematic.checker import intercepts
 from kpdyn.kinematic.strategy import Tolerances
 
+from .._strategy_edits import drop_a_response
 from .._strategy_edits import first as _first
 from .._strategy_edits import replace_node as _replace
 from .._strategy_edits import where as _where
@@ -86,12 +87,7 @@ def test_ranks_that_do_not_decrease_and_missing_responses_are_rejected(ladder):
     same = strategy.nodes[y].rank
     broken = _replace(strategy, i, rank=same)
     assert f"{_where(broken, i)}: reposition to node {y} of rank {same}, not lower" in _violations(game, limits, broken)
-    i = _first(strategy, lambda nd: nd.responses)
-    s = strategy.nodes[i].anchor
-    responses = dict(strategy.nodes[i].responses)
-    t = next(iter(responses))
-    del responses[t]
-    broken = _replace(strategy, i, responses=responses)
+    broken, i, s, t, responses = drop_a_response(strategy)
     assert f"{_where(strategy, i)}: lane {s}->{t} neither held nor answered" in _violations(game, limits, broken)
 
 

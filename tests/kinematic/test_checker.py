@@ -11,6 +11,7 @@ import kpdyn
 from kpdyn.kinematic.checker import check_strategy, intercepts
 from kpdyn.kinematic.strategy import Caps, Strategy, StrategyNode
 
+from .._strategy_edits import drop_a_response
 from .._strategy_edits import first as _first
 from .._strategy_edits import replace_node as _replace
 from .._strategy_edits import where as _where
@@ -102,12 +103,7 @@ def test_ranks_that_do_not_decrease_are_rejected(solved):
 
 def test_a_missing_response_is_rejected(solved):
     game, strategy = solved
-    i = _first(strategy, lambda nd: nd.responses)
-    s = strategy.nodes[i].anchor
-    responses = dict(strategy.nodes[i].responses)
-    t = next(iter(responses))
-    del responses[t]
-    broken = _replace(strategy, i, responses=responses)
+    broken, i, s, t, responses = drop_a_response(strategy)
     assert f"{_where(strategy, i)}: lane {s}->{t} neither held nor answered" in _violations(game, broken)
     responses[t] = len(strategy.nodes) + 7  # a node that does not exist
     broken = _replace(strategy, i, responses=responses)
