@@ -240,6 +240,11 @@ class _Tracer:
         return (self.p.dynamic_evader and not math.isinf(a) and self.p.evader in ("auto", "grid")
                 and uses_dynamic_grid("auto", self.p.game(1.0), Limits(a)))
 
+    def largest_failure(self, a: float, below: float) -> float:
+        """The largest uncertified pursuer probe at `a` below `below` (`nan`: none)."""
+        return max((p.k for p in self.probes if p.acceleration == a and p.side == "pursuers" and not p.won
+                    and p.k < below), default=math.nan)
+
     # -- re-checks ------------------------------------------------------------------------------
     def strategy_holds(self, solution, k: float, a: float) -> bool:
         """`solution`'s strategy, at its caps, wins from every start at `(k, a)`."""
@@ -493,7 +498,8 @@ def _closure(tracer: _Tracer, problem: RegionsProblem, rows: list[RegionRow]) ->
                 raise KpdynError(f"the strategy found at a = {prev.acceleration:g}, k = {prev.high:g} does not "
                                  f"re-check at the larger acceleration {row.acceleration:g}: a checker disagreement")
             rows[i] = replace(row, high=prev.high, high_solution=prev.high_solution,
-                              high_source=_source_at(prev, "high"))
+                              high_source=_source_at(prev, "high"),
+                              high_failed=tracer.largest_failure(row.acceleration, prev.high))
     for i in range(len(rows) - 2, -1, -1):  # evader wins carry downwards
         nxt, row = rows[i + 1], rows[i]
         if nxt.low > row.low:

@@ -98,3 +98,22 @@ def test_a_row_between_two_reuses_its_neighbours(oracle):
 def test_budget_is_respected(oracle):
     trace = trace_regions(oracle, (0.25, 1000.0), rows=3, width=1e-3, max_rows=40, min_ratio=1.01, budget=1e-9)
     assert len(trace.rows) == 3 and "budget" in trace.stopped
+
+
+def test_a_carried_row_reports_its_own_failures_below(oracle, monkeypatch):
+    """A row whose search missed a win found with less acceleration gets that win, and its
+    `high_failed` is its largest failed probe below the carried boundary."""
+    real = Oracle.pursuer_probe
+
+    def blind_at_large_a(self, k, a):  # the synthesis misses every win below 0.7 at a >= 500
+        if a >= 500 and k < 0.7:
+            self._record(a, k, "pursuers", False, 0.0)
+            return None
+        return real(self, k, a)
+
+    monkeypatch.setattr(Oracle, "pursuer_probe", blind_at_large_a)
+    trace = trace_regions(oracle, (10.0, 1000.0), rows=3, width=10.0, max_rows=3)
+    top = trace.rows[-1]
+    assert top.acceleration == 1000.0 and top.high < 0.7 and top.high_source.startswith("carried from")
+    own = [p.k for p in trace.probes if p.acceleration == 1000.0 and not p.won and p.k < top.high]
+    assert (math.isnan(top.high_failed) and not own) or top.high_failed == max(own)
