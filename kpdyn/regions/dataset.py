@@ -173,7 +173,8 @@ def recheck_saved(ds, path) -> list[tuple[float, str, bool, str]]:
     out = []
     for a, side, name, k in rows:
         if not name:
-            out.append((a, side, side == "low" and k == 0.0, "no certificate"))
+            claims_nothing = (side == "high" and math.isinf(k)) or (side == "low" and k == 0.0)
+            out.append((a, side, claims_nothing, "nothing claimed" if claims_nothing else "no certificate"))
             continue
         document = read(base / name)
         report = recheck(document)
