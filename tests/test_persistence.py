@@ -161,7 +161,7 @@ def test_solution_round_trip_and_check(name, request, tmp_path, capsys):
     back = kpdyn.load(path)
     _same_solution(sol, back)
     assert json.loads(sol.to_json()) == json.loads(path.read_text())
-    assert back.wins_from == sol.wins_from and back.success == sol.success
+    assert back.wins_from == sol.wins_from and back.node_anchors == sol.node_anchors and back.success == sol.success
     code, out = _check_cli(path, capsys)
     assert code == 0, out.out
     lines = out.out.strip().splitlines()
@@ -170,7 +170,8 @@ def test_solution_round_trip_and_check(name, request, tmp_path, capsys):
 
 def test_the_kinds_of_solution_saved(pentagon_two, evader, partial, dynamic):
     assert pentagon_two.outcome == "pursuers" and pentagon_two.strategy.hub is not None
-    assert evader.outcome == "evader" and partial.outcome == "undecided" and partial.wins_from
+    assert evader.outcome == "evader" and partial.outcome == "undecided" and partial.node_anchors
+    assert partial.wins_from == () and pentagon_two.wins_from == tuple(range(5))  # a hub: every start
     assert dynamic.outcome == "pursuers" and dynamic.limits is not None
 
 

@@ -35,7 +35,8 @@ class Solution:
     `outcome` is an `Outcome` (a `str` enum): `PURSUERS == "pursuers"` (a checked strategy with a
     hub: they win from every start), `EVADER == "evader"` (an evader certificate) or
     `UNDECIDED == "undecided"`. An undecided solution may still carry a
-    checked `strategy` without hub: it wins from its own nodes (`wins_from`).
+    checked `strategy` without hub: it wins from its own nodes (`node_anchors`), not from every
+    start (`wins_from` is empty).
     """
 
     game: Game
@@ -70,7 +71,17 @@ class Solution:
 
     @property
     def wins_from(self) -> tuple[int, ...]:
-        """Anchors at which the (checked) strategy has nodes to win from."""
+        """Anchors from which the pursuers win whatever their start: every anchor when the checked
+        strategy has a hub (outcome "pursuers"), else none. A hub-less strategy wins only from its
+        own node configurations: see `node_anchors`."""
+        if self.strategy is None or self.check is None or not self.check.ok or self.strategy.hub is None:
+            return ()
+        return tuple(range(self.game.layout.n))
+
+    @property
+    def node_anchors(self) -> tuple[int, ...]:
+        """Anchors at which the checked strategy has nodes: with the ball there and the pursuers
+        at one of that anchor's node configurations, they win (hub or not)."""
         if self.strategy is None or self.check is None or not self.check.ok:
             return ()
         return self.strategy.anchors_covered
