@@ -372,7 +372,7 @@ def trace_regions(problem: RegionsProblem, accelerations=(0.25, 1000.0), *, rows
     `rows` accelerations, geometrically spaced over that range (or, when `accelerations` holds
     more than two values, those values) are traced first; then rows are inserted where
     the boundaries of neighbours jump by more than `width` (speed ratio), never closer than a
-    factor `min_ratio` in `a`, up to `max_rows` rows or until `budget` seconds have passed.
+    factor `min_ratio` in `a` (only pairs more than `min_ratio^2` apart are split), up to `max_rows` rows or until `budget` seconds have passed.
     `progress(probe)` is called after every solve (a `Probe`).
     """
     if not isinstance(problem, RegionsProblem):
@@ -421,7 +421,7 @@ def trace_regions(problem: RegionsProblem, accelerations=(0.25, 1000.0), *, rows
         _require_low(tracer, known_low, floor, a)
         low, cert, lsource, lfailed = tracer.evader_side(a, known_low, high, math.nan)
         table[a] = RegionRow(a, high, sol, source, hfailed, low, cert, lsource, lfailed)
-        known_low = _carry_low(tracer, known_low, low, cert, lsource, a)
+        known_low = _carry_low(known_low, low, cert, lsource, a)
     timings["rows"] = time.perf_counter() - t0
 
     # refinement where the boundaries move fastest
@@ -445,13 +445,13 @@ def trace_regions(problem: RegionsProblem, accelerations=(0.25, 1000.0), *, rows
         table[mid] = _between(tracer, problem, floor, table[x], table[y], mid)
     timings["refinement"] = time.perf_counter() - t0
 
-    rows_out = _closure(tracer, problem, [table[a] for a in sorted(table)])
+    rows_out = _closure(tracer, [table[a] for a in sorted(table)])
     kin = _kinematic_closure(tracer, kin, rows_out)
     timings["total"] = clock.elapsed
     return WinRegions(problem, tuple(rows_out), kin, tuple(tracer.probes), stopped, timings)
 
 
-def _carry_low(tracer: _Tracer, known, low, cert, source, a):
+def _carry_low(known, low, cert, source, a):
     """The evader bound to start the next (smaller) acceleration from: this row's, if it is
     above the known one (a certificate at `a` holds below `a`, re-checked there)."""
     if low > known[0]:
@@ -486,7 +486,7 @@ def _source_at(row: RegionRow, side: str) -> str:
     return f"carried from a = {row.acceleration:g}" if source == "probe" else source
 
 
-def _closure(tracer: _Tracer, problem: RegionsProblem, rows: list[RegionRow]) -> list[RegionRow]:
+def _closure(tracer: _Tracer, rows: list[RegionRow]) -> list[RegionRow]:
     """Make both boundaries non-increasing in `a`, carrying only re-checked certificates; a
     certified evader win at or above a certified pursuer win is a contradiction."""
     from dataclasses import replace

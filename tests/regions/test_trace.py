@@ -71,7 +71,7 @@ def test_a_contradiction_is_refused():
     tracer = _Tracer(TRIANGLE, None)
     row = RegionRow(5.0, 0.4, None, "probe", 0.35, 0.45, None, "probe", math.nan)
     with pytest.raises(KpdynError, match="contradiction"):
-        _closure(tracer, TRIANGLE, [row])
+        _closure(tracer, [row])
 
 
 @pytest.mark.parametrize("kwargs, field", [
