@@ -1,6 +1,5 @@
 """Tests for kpdyn.dynamic.collocation: closed-form and LP oracles, an independent re-simulation."""
 import math
-import time
 
 import numpy as np
 import pytest
@@ -271,17 +270,12 @@ def test_second_call_reuses_the_built_problem():
     rng = np.random.default_rng(7)
     N = 29  # a shape no other test uses
     before = planner_builds()
-    t = time.perf_counter()
     first = plan_collocation(rng.uniform(-1, 1, (2, 2)), rng.uniform(-1, 1, (2, 2)), game(2), LIMITS, intervals=N)
-    t_first = time.perf_counter() - t
     assert first.success and planner_builds() == before + 1
-    t = time.perf_counter()
     x0, y = rng.uniform(-1, 1, (2, 2)), rng.uniform(-1, 1, (2, 2))
     second = plan_collocation(x0, y, game(2, 1.5), Limits(3.0), intervals=N)
-    t_second = time.perf_counter() - t
     assert_verified(second, x0, y, speed=1.5, limits=Limits(3.0))
-    assert planner_builds() == before + 1
-    assert t_second < t_first
+    assert planner_builds() == before + 1  # no second build (what it saves: benchmarks/bench_collocation.py)
 
 
 def test_warm_start_from_ruckig_and_from_another_grid():
