@@ -51,3 +51,26 @@ def free_states(cx, cy, wx, wy, valid, kin_free, sx, sy, bx, by, T, r, rho_x, rh
                             free = False
                             break
                     out[i, j, p, q] = free
+
+
+@njit(cache=True)
+def arrival_pairs(corner, capped, sources, p2, q2, shift, radius, pad, out):
+    """Clear `out[i, j, p, q]` (bool) for each start velocity cell `(p, q)` in `sources` (`(k, 2)`)
+    where the end velocity cell `(p2, q2)` may be reached at an unsafe position: the position
+    cell's `capped` flag is false and, for every disc `d`, the 2x2 block at
+    `(pad + i, pad + j) + shift[d, p, q, p2, q2]` has `corner` distance `<= radius[d, p, q, p2, q2]`."""
+    nx, ny = capped.shape
+    nd = radius.shape[0]
+    for s in range(sources.shape[0]):
+        p, q = sources[s, 0], sources[s, 1]
+        for i in range(nx):
+            for j in range(ny):
+                if not out[i, j, p, q] or capped[i, j]:
+                    continue
+                ok = False
+                for d in range(nd):
+                    if corner[pad + shift[d, p, q, p2, q2, 0] + i, pad + shift[d, p, q, p2, q2, 1] + j] > radius[d, p, q, p2, q2]:
+                        ok = True
+                        break
+                if not ok:
+                    out[i, j, p, q] = False

@@ -21,8 +21,10 @@ INERTIA_LIMIT = 20.0  # a L_min / v_e^2 above which the dynamic grid is not trie
 
 
 def default_cells(game: Game) -> tuple[float, float]:
-    """Default cell sides: positions 3.5 % of the layout diameter, velocities 15 % of the speed cap."""
-    return 0.035 * game.layout.scale, 0.15 * game.pursuer_speed
+    """Default cell sides: positions 3.5 % of the layout diameter, velocities 15 % of the smaller
+    of the speed cap and the ball's speed (a velocity cell blurs the end of a pass by `hv T /
+    sqrt 2`, so it must not grow with the cap)."""
+    return 0.035 * game.layout.scale, 0.15 * min(game.pursuer_speed, game.evader_speed)
 
 
 def uses_dynamic_grid(evader: str, game: Game, limits: Limits) -> bool:

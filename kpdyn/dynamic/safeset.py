@@ -128,43 +128,62 @@ def _free_masks(game: Game, limits: Limits, positions, velocities, valid, sample
     return out
 
 
-def _velocity_reach(safe: np.ndarray, radius_cells: float, valid: np.ndarray) -> np.ndarray:
-    """States from which every velocity cell within set distance `radius_cells` is safe (same
-    position); invalid velocity cells are no states."""
-    unsafe = ~safe & valid
-    nx, ny, nv, _ = safe.shape
-    out = np.ones(safe.shape, bool)
-    work = unsafe.reshape(nx * ny, nv, nv)
-    flat = out.reshape(nx * ny, nv, nv)
-    for i in np.flatnonzero(work.any(axis=(1, 2))):
-        grown = ndimage.maximum_filter(work[i], size=3, mode="constant", cval=False)
-        flat[i] = ndimage.distance_transform_edt(~grown) > radius_cells
+def velocity_pairs(velocities: CellGrid, valid: np.ndarray, dv: float) -> list[tuple[int, int, np.ndarray]]:
+    """For each valid velocity cell `W'` as `(p, q, sources)`: the valid cells `W` with set distance
+    to `W'` at most `dv` (distance / time), `sources` an `(k, 2)` index array."""
+    idx = np.argwhere(valid)
+    out = []
+    for p, q in idx:
+        gap = np.maximum(np.abs(idx - (p, q)) - 1, 0) * velocities.h
+        out.append((int(p), int(q), idx[np.hypot(gap[:, 0], gap[:, 1]) <= dv]))
     return out
 
 
-def _position_reach(s1: np.ndarray, far_safe: bool, drift_radius: float, cap_radius: float, shifts: np.ndarray,
-                    pad: int) -> np.ndarray:
-    """`E[X, W]`: every position cell the pursuer may end in is safe in `s1[:, :, W]`; positions
-    off the grid are the far state. The end lies within `drift_radius` (cells) of the 2x2 block at
-    `X + shifts[W]` *and* within `cap_radius` of `X` (the speed cap); safety of either set
-    implies safety of their intersection."""
-    nx, ny, nv, _ = s1.shape
-    out = np.empty(s1.shape, bool)
+def end_discs(e: np.ndarray, T: float, a: float, rho_w: float) -> tuple[np.ndarray, np.ndarray]:
+    """Discs that each hold the end of a pass of time `T` (s) relative to `x + c_w T`, for end
+    minus start velocity-cell centres `e` (`(..., 2)`, distance / time): `(centres (3, ..., 2),
+    radii (3, ...))`.
+
+    The end offset `y` satisfies `|y| <= R1 = a T^2/2 + rho_w T` and, by the midpoint lemma,
+    `|y - e T/2| <= R2 = a T^2/4 + rho_w T`. The three discs are those two and the disc on the
+    chord of their lens (where both caps are minor; else the smaller of the two again)."""
+    c = 0.5 * T * np.asarray(e, float)
+    dist = np.hypot(c[..., 0], c[..., 1])
+    r1, r2 = a * T * T / 2 + rho_w * T, a * T * T / 4 + rho_w * T
+    unit = np.divide(c, dist[..., None], out=np.zeros_like(c), where=dist[..., None] > 0)
+    safe_dist = np.where(dist > 0, dist, 1.0)
+    x0 = (dist ** 2 + r1 ** 2 - r2 ** 2) / (2 * safe_dist)
+    lens = (dist > 0) & (x0 >= 0) & (x0 <= dist) & (x0 <= r1)
+    chord = np.sqrt(np.maximum(r1 ** 2 - np.minimum(x0, r1) ** 2, 0.0))
+    along = np.where(lens, x0, dist)
+    centres = np.stack([np.zeros_like(c), c, unit * along[..., None]])
+    radii = np.stack([np.full(dist.shape, r1), np.full(dist.shape, r2), np.where(lens, chord, r2)])
+    return centres, radii
+
+
+def _pass_arrival(s1: np.ndarray, far_safe: bool, pairs, shift: np.ndarray, radius: np.ndarray, cap: float,
+                  pad: int) -> np.ndarray:
+    """`E[X, W]`: every state `(X', W')` the pursuer may end a pass in is safe in `s1`.
+
+    For each end velocity cell `W'` and each start cell `W` that reaches it (`pairs`), the end
+    position lies within `radius[d, W, W']` (cells) of the 2x2 block holding `X + shift[d, W, W']`
+    for each disc `d` of `end_discs`, *and* within `cap` of `X` (the speed cap); safety of any
+    one of these sets suffices. Positions off the grid are the far state."""
+    from ._safeset_kernels import arrival_pairs
+
+    nx, ny = s1.shape[:2]
+    out = np.ones(s1.shape, bool)
     base = np.full((nx + 2 * pad, ny + 2 * pad), far_safe)
     inner = (slice(pad, pad + nx), slice(pad, pad + ny))
-    for p in range(nv):
-        for q in range(nv):
-            base[inner] = s1[:, :, p, q]
-            if base.all():
-                out[:, :, p, q] = True
-                continue
-            grown = ndimage.maximum_filter(~base, size=3, mode="constant", cval=not far_safe)
-            dist = ndimage.distance_transform_edt(~grown)
-            ok = dist > drift_radius
-            i0, j0 = pad + shifts[p, q, 0], pad + shifts[p, q, 1]
-            block = ok[i0:i0 + nx, j0:j0 + ny] & ok[i0 + 1:i0 + 1 + nx, j0:j0 + ny]
-            block &= ok[i0:i0 + nx, j0 + 1:j0 + 1 + ny] & ok[i0 + 1:i0 + 1 + nx, j0 + 1:j0 + 1 + ny]
-            out[:, :, p, q] = block | (dist[inner] > cap_radius)
+    for p2, q2, sources in pairs:
+        base[inner] = s1[:, :, p2, q2]
+        if base.all():
+            continue
+        dist = ndimage.distance_transform_edt(~ndimage.maximum_filter(~base, size=3, mode="constant",
+                                                                      cval=not far_safe))
+        # the smallest distance over the 2x2 block whose corner cell is at each index
+        corner = np.minimum(np.minimum(dist[:-1, :-1], dist[1:, :-1]), np.minimum(dist[:-1, 1:], dist[1:, 1:]))
+        arrival_pairs(corner, dist[inner] > cap, sources, p2, q2, shift, radius, pad, out)
     return out
 
 
@@ -207,7 +226,7 @@ def dynamic_safe_set(game: Game, limits: Limits, *, hx: float = 0.05, hv: float 
     timings = {"geometry": time.perf_counter() - start, "reach": 0.0, "closure": 0.0}
     # per lane: reach radii in cells and the integer part of the drift c_w T / hx
     T = lanes.lengths / ve
-    pad = int(math.ceil((v + velocities.half_diagonal) * T.max() / hx)) + 3  # holds every drifted block
+    pad = int(math.ceil(2 * (v + velocities.half_diagonal) * T.max() / hx)) + 3  # holds every shifted block
     reach_cache: dict = {}
     border = np.zeros((positions.shape[0] + 2, positions.shape[1] + 2), bool)
     border[[0, -1], :] = border[:, [0, -1]] = True
@@ -217,10 +236,14 @@ def dynamic_safe_set(game: Game, limits: Limits, *, hx: float = 0.05, hv: float 
         t = int(lanes.targets[l])
         key = (t, round(float(T[l]), 12))
         if key not in reach_cache:
-            s1 = _velocity_reach(safe[t], (a * T[l] + eps) / velocities.h, valid)
-            shifts = np.floor(wc * T[l] / hx).astype(int)
-            drift = (a * T[l] ** 2 / 2 + velocities.half_diagonal * T[l] + eps) / hx
-            grid_ok = _position_reach(s1, bool(far_safe[t]), drift, (v * T[l] + eps) / hx, shifts, pad)
+            # the end velocity lies within a T of the start; the end position in the lens of
+            # Disc(x + w T, a T^2/2) and Disc(x + (w + w') T / 2, a T^2/4) (midpoint lemma)
+            pairs = velocity_pairs(velocities, valid, a * T[l] + eps)
+            e = wc[None, None, :, :, :] - wc[:, :, None, None, :]
+            centre, rad = end_discs(e, T[l], a, velocities.half_diagonal)
+            shift = np.floor((wc[None, :, :, None, None, :] * T[l] + centre) / hx).astype(int)
+            grid_ok = _pass_arrival(safe[t], bool(far_safe[t]), pairs, shift, (rad + eps) / hx,
+                                    (v * T[l] + eps) / hx, pad)
             # the far state: after T it is far, or within v T of the grid's outside, any velocity
             band = ndimage.distance_transform_edt(np.pad(np.ones(positions.shape, bool), 1)) <= v * T[l] / hx + 1
             band = band[1:-1, 1:-1]

@@ -16,8 +16,9 @@ import numpy as np
 from scipy import ndimage
 
 from ..game import Game
-from ..kinematic.safeset_check import SafeSetCheck, hull_distance, reach_erosion
+from ..kinematic.safeset_check import SafeSetCheck, _row_gaps, hull_distance
 from ..numerics import SAFE_SET_TOL
+from ._check_kernels import clear_unsafe_ends
 from .limits import unsupported_motion
 
 __all__ = ["check_dynamic_safe_set"]
@@ -66,31 +67,70 @@ def _free(game, a, cert, s, t, states, eps):
     return ok
 
 
+def _set_distances(across: np.ndarray, limit: float, rows: slice = slice(None)) -> np.ndarray:
+    """Set distance (cells) from each closed cell of `rows` to the nearest unsafe cell, by row
+    sweeps over `across` (the gap in cells to the nearest unsafe cell of the same row, less one,
+    at least 0); values above `limit` are reported as `limit + 1`."""
+    n = across.shape[0]
+    wanted = np.arange(n)[rows]
+    out = np.full((len(wanted), across.shape[1]), float(limit) + 1.0)
+    for di in range(-int(limit) - 2, int(limit) + 3):
+        gap_rows = max(abs(di) - 1, 0)
+        if gap_rows > limit:
+            continue
+        src = wanted + di
+        keep = (src >= 0) & (src < n)
+        if keep.any():
+            out[keep] = np.minimum(out[keep], np.sqrt(gap_rows * gap_rows + across[src[keep]] ** 2))
+    return out
+
+
+def _end_discs(e, T, a, rho_w):
+    """Three discs, each holding the end of a pass relative to `x + c_w T` for velocity-cell
+    centre change `e` (`(2,)`): `[(centre (2,), radius)]`. `|y| <= a T^2/2 + rho_w T`, and
+    `y - e T/2 = int (T/2 - t) u dt + O(rho_w T)` gives `|y - e T/2| <= a T^2/4 + rho_w T`; the
+    third is the disc on the chord of their lens when it holds both of the lens's tips."""
+    R1, R2 = a * T * T / 2 + rho_w * T, a * T * T / 4 + rho_w * T
+    c = 0.5 * T * np.asarray(e, float)
+    dc = float(math.hypot(c[0], c[1]))
+    discs = [(np.zeros(2), R1), (c, R2)]
+    if abs(R1 - R2) < dc < R1 + R2:
+        u = c / dc
+        along = (R1 * R1 - R2 * R2 + dc * dc) / (2 * dc)  # centre 1 to the chord
+        half = math.sqrt(max(R1 * R1 - along * along, 0.0))
+        if abs(R1 - along) <= half and abs(along - (dc - R2)) <= half:
+            discs.append((along * u, half))
+    return discs
+
+
 def _arrival(cert, safe_t, far_t, v, a, T, eps, valid):
-    """States whose every end state after a pass of time `T` is safe at the target."""
+    """States whose every end state after a pass of time `T` is safe at the target: for each
+    pair of velocity cells `(W, W')` within set distance `a T`, the end position lies in one of
+    `_end_discs` about the 2x2 block holding `X + c_w T + centre`, or within `v T` of `X`."""
     nx, ny = cert.positions.shape
     hv, hx = cert.velocities.h, cert.positions.h
-    s1 = reach_erosion(safe_t | ~valid[None, None], (a * T + eps) / hv, (2, 3))
+    rho_w = hv / math.sqrt(2.0)
     wc = _centres(cert.velocities)
-    drift = (a * T * T / 2 + hv / math.sqrt(2.0) * T + eps) / hx
     cap = (v * T + eps) / hx
-    pad = int(math.ceil((v + hv) * T / hx)) + 4
-    out = np.ones(s1.shape, bool)
-    for p in range(s1.shape[2]):
-        for q in range(s1.shape[3]):
-            if not valid[p, q]:
-                continue
-            board = np.full((nx + 2 * pad, ny + 2 * pad), far_t)
-            board[pad:pad + nx, pad:pad + ny] = s1[:, :, p, q]
-            near = reach_erosion(board, drift, (0, 1))
-            di, dj = (int(math.floor(wc[p, q, 0] * T / hx)), int(math.floor(wc[p, q, 1] * T / hx)))
-            block = np.ones((nx, ny), bool)
-            for a_i in (0, 1):
-                for a_j in (0, 1):
-                    i0, j0 = pad + di + a_i, pad + dj + a_j
-                    block &= near[i0:i0 + nx, j0:j0 + ny]
-            capped = reach_erosion(board, cap, (0, 1))[pad:pad + nx, pad:pad + ny]
-            out[:, :, p, q] = block | capped
+    pad = int(math.ceil(2 * (v + hv) * T / hx)) + 4
+    cells = np.argwhere(valid)
+    limit = (a * T * T / 2 + rho_w * T + eps) / hx + 2
+    out = np.ones(safe_t.shape, bool)
+    for p2, q2 in cells:
+        board = np.full((nx + 2 * pad, ny + 2 * pad), far_t)
+        board[pad:pad + nx, pad:pad + ny] = safe_t[:, :, p2, q2]
+        if board.all():
+            continue
+        across = np.maximum(_row_gaps(~board, 1).astype(float) - 1.0, 0.0)
+        dist = _set_distances(across, limit)
+        capped = _set_distances(across, cap + 2, slice(pad, pad + nx))[:, pad:pad + ny] > cap
+        di = np.maximum(np.abs(cells[:, 0] - p2) - 1, 0) * hv
+        dj = np.maximum(np.abs(cells[:, 1] - q2) - 1, 0) * hv
+        for p, q in cells[np.sqrt(di * di + dj * dj) <= a * T + eps]:
+            discs = _end_discs(wc[p2, q2] - wc[p, q], T, a, rho_w)
+            offsets = np.array([pad + np.floor((wc[p, q] * T + centre) / hx) for centre, _ in discs], np.int64)
+            clear_unsafe_ends(dist, capped, offsets, np.array([(radius + eps) / hx for _, radius in discs]),
+                              out[:, :, p, q])
     return out
 
 
@@ -131,6 +171,7 @@ def check_dynamic_safe_set(game: Game, limits, certificate, *, tol: float = SAFE
     far_safe, far_action = cert.far_safe, cert.far_action
     edge = np.zeros(pos.shape, bool)
     edge[[0, -1], :] = edge[:, [0, -1]] = True
+    arrivals: dict = {}
     for s in range(n):
         if len(v_list) >= max_reports:
             break
@@ -169,7 +210,10 @@ def check_dynamic_safe_set(game: Game, limits, certificate, *, tol: float = SAFE
                 bad = ~_free(game, a, cert, s, t, states, eps)
                 if bad.any():
                     report(f"anchor {s}: state {states[bad][0].tolist()} passes to {t} but may meet the ball")
-                arrive = _arrival(cert, safe[t], bool(far_safe[t]), v, a, T, eps, valid)
+                key = (t, round(T, 12))
+                if key not in arrivals:
+                    arrivals[key] = _arrival(cert, safe[t], bool(far_safe[t]), v, a, T, eps, valid)
+                arrive = arrivals[key]
                 if (moving & ~arrive).any():
                     report(f"anchor {s}: state {np.argwhere(moving & ~arrive)[0].tolist()} passes to {t} and may "
                            f"arrive in an unsafe state")

@@ -56,6 +56,69 @@ def test_full_acceleration_from_rest_reaches_the_boundary():
     assert 0.5 * a * tau ** 2 == pytest.approx(np.linalg.norm(0.5 * np.array([a, 0.0]) * tau ** 2))
 
 
+@pytest.mark.parametrize("seed", range(5))
+def test_midpoint_lemma_holds_along_admissible_paths(seed):
+    # |x(T) - x(0) - (w(0) + w(T)) T / 2| <= a T^2 / 4: the end position given both velocities
+    rng = np.random.default_rng(100 + seed)
+    a, v, dt = rng.uniform(0.2, 3.0), rng.uniform(0.3, 2.0), 1e-3
+    x0, w0 = rng.uniform(-1, 1, 2), rng.uniform(-1, 1, 2)
+    w0 *= min(1.0, 0.99 * v / np.linalg.norm(w0))
+    xs, ws = _integrate(x0, w0, a, v, 2.0, rng, dt)
+    tau = dt * np.arange(len(xs))
+    gap = np.linalg.norm(xs - x0 - 0.5 * (w0 + ws) * tau[:, None], axis=1)
+    assert (gap <= 0.25 * a * tau ** 2 + 1e-9 + 2 * a * dt * tau).all()
+
+
+def test_midpoint_lemma_is_tight():
+    # full thrust for T/2 then full braking ends at rest, a T^2/4 from the start
+    a, T = 0.8, 1.7
+    d = 0.5 * a * (T / 2) ** 2 + (a * T / 2) * (T / 2) - 0.5 * a * (T / 2) ** 2
+    assert d == pytest.approx(0.25 * a * T * T)
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_end_discs_hold_every_end_of_a_pass(seed):
+    """Both end-disc constructions (solver and checker, written apart) hold the end of random
+    admissible paths, with the start and end velocities anywhere in their cells."""
+    from kpdyn.dynamic.safeset import end_discs
+    from kpdyn.dynamic.safeset_check import _end_discs
+
+    rng = np.random.default_rng(200 + seed)
+    a, v, T, hv = rng.uniform(0.2, 2.0), rng.uniform(0.5, 2.0), rng.uniform(0.5, 2.0), rng.uniform(0.05, 0.3)
+    rho = hv / math.sqrt(2.0)
+    for _ in range(4):
+        x0 = rng.uniform(-1, 1, 2)
+        w0 = rng.uniform(-1, 1, 2)
+        w0 *= min(1.0, 0.99 * v / np.linalg.norm(w0))
+        xs, ws = _integrate(x0, w0, a, v, T, rng, 1e-3)
+        c0 = (np.floor(w0 / hv) + 0.5) * hv  # the velocity cells' centres
+        c1 = (np.floor(ws[-1] / hv) + 0.5) * hv
+        y = xs[-1] - x0 - c0 * T
+        slack = 1e-9 + 2 * a * 1e-3 * T
+        centres, radii = end_discs(c1 - c0, T, a, rho)
+        for centre, radius in zip(centres, radii):
+            assert np.linalg.norm(y - centre) <= radius + slack
+        for centre, radius in _end_discs(c1 - c0, T, a, rho):
+            assert np.linalg.norm(y - centre) <= radius + slack
+
+
+def test_the_chord_disc_holds_the_lens():
+    from kpdyn.dynamic.safeset import end_discs
+
+    rng = np.random.default_rng(7)
+    a, T, rho = 1.0, 1.5, 0.02
+    r1, r2 = a * T * T / 2 + rho * T, a * T * T / 4 + rho * T
+    used = 0
+    for e in rng.uniform(-2 * a * T, 2 * a * T, (40, 2)):
+        centres, radii = end_discs(e, T, a, rho)
+        c = 0.5 * T * e
+        pts = rng.uniform(-r1, r1, (4000, 2))
+        lens = pts[(np.linalg.norm(pts, axis=1) <= r1) & (np.linalg.norm(pts - c, axis=1) <= r2)]
+        assert (np.linalg.norm(lens - centres[2], axis=1) <= radii[2] + 1e-12).all()
+        used += radii[2] < min(r1, r2) - 1e-9
+    assert used > 5  # the chord disc is smaller than both discs for many velocity changes
+
+
 @pytest.fixture(scope="module")
 def certificate():
     game = kpdyn.Game(SQUARE, 1, 0.65, capture_radius=0.05)
