@@ -51,6 +51,12 @@ def count(name: str, value, minimum: int) -> int:
 
 def pursuer_points(name: str, value, m: int) -> np.ndarray:
     """`value` as a finite `(m, 2)` float array, one row per pursuer."""
+    if type(value) is np.ndarray and value.dtype == np.float64 and value.shape == (m, 2):
+        total = 0.0  # finite unless some entry is not (or the sum overflows: then check each)
+        for x, y in value.tolist():
+            total += x + y
+        if math.isfinite(total):
+            return value.copy()
     try:
         a = np.array(value, dtype=float)
     except (TypeError, ValueError):
@@ -63,22 +69,32 @@ def pursuer_points(name: str, value, m: int) -> np.ndarray:
     return a
 
 
+_CLASSES: dict = {}
+
+
+def _class(name: str):
+    """`kpdyn.Game` or `kpdyn.dynamic.Limits`, imported once (their modules import this one)."""
+    if name not in _CLASSES:
+        if name == "Game":
+            from .game import Game as cls
+        else:
+            from .dynamic.limits import Limits as cls
+        _CLASSES[name] = cls
+    return _CLASSES[name]
+
+
 def require_game(value, name: str = "game", *, what: str = "a kpdyn.Game"):
     """`value` if it is a `kpdyn.Game`; else an error saying `{name} must be {what}`."""
-    from .game import Game  # game.py uses this module
-
-    if not isinstance(value, Game):
+    if not isinstance(value, _class("Game")):
         raise InvalidInputError(f"{name} must be {what}, got {type(value).__name__}")
     return value
 
 
 def require_limits(value, name: str = "limits", *, optional: bool = False):
     """`value` if it is a `kpdyn.dynamic.Limits` (or None, with `optional`: the kinematic game)."""
-    from .dynamic.limits import Limits  # limits.py uses this module
-
     if optional and value is None:
         return None
-    if not isinstance(value, Limits):
+    if not isinstance(value, _class("Limits")):
         raise InvalidInputError(f"{name} must be a kpdyn.dynamic.Limits{' or None' if optional else ''}, "
                                 f"got {type(value).__name__}")
     return value

@@ -45,13 +45,27 @@ def _validate(starts, targets, game, limits, start_velocities, duration):
     x0, x1 = pursuer_points("starts", starts, m), pursuer_points("targets", targets, m)
     w = np.zeros((m, 2)) if start_velocities is None else pursuer_points("start_velocities", start_velocities, m)
     v = game.pursuer_speed
-    top = np.abs(w).max(axis=1) if limits.norm == "box" else np.hypot(w[:, 0], w[:, 1])
-    if (top > v * (1 + ROUND_OFF)).any():
-        raise InvalidInputError(f"start_velocities must not exceed pursuer_speed {v:g} ({limits.norm} norm), "
-                                f"got {float(top.max()):g}")
+    if start_velocities is not None:
+        rows = w.tolist()
+        top = max(max(abs(x), abs(y)) if limits.norm == "box" else math.hypot(x, y) for x, y in rows)
+        if top > v * (1 + ROUND_OFF):
+            raise InvalidInputError(f"start_velocities must not exceed pursuer_speed {v:g} ({limits.norm} norm), "
+                                    f"got {top:g}")
     if duration is not None:
         duration = positive("duration", duration)
     return x0, x1, w, duration
+
+
+_ENUMS: list = []
+
+
+def _ruckig_enums():
+    """`(ControlInterface, (Result.Working, Result.Finished))`, imported once."""
+    if not _ENUMS:
+        from ruckig import ControlInterface, Result
+
+        _ENUMS.extend((ControlInterface, (Result.Working, Result.Finished)))
+    return _ENUMS[0], _ENUMS[1]
 
 
 class _Otg:
@@ -69,6 +83,7 @@ class _Otg:
 
     _straight = None
     _reused: dict = {}
+    position_bounds = None  # the bounds last set on the reused 2-DoF input (position control)
 
     @classmethod
     def reused(cls, dofs: int):
@@ -281,25 +296,19 @@ def transition_time(starts, targets, game: Game, limits: Limits, *, start_veloci
     if separation is not None or keep_inside is not None:
         raise InvalidInputError("separation and keep_inside need method='collocation' (Ruckig plans each pursuer alone)")
     v, a, j = game.pursuer_speed, limits.max_acceleration, limits.max_jerk
-    if limits.norm == "euclidean" and not w.any():  # straight lines: 1-DoF, exact
-        jerk = _INF if j is None else j
-        d = np.hypot(x1[:, 0] - x0[:, 0], x1[:, 1] - x0[:, 1]).tolist()
-        return max(_Otg.straight_duration(di, v, a, jerk) if di > 0 else 0.0 for di in d)
-    model = "inner" if bound == "upper" else "outer"
     jerk = _INF if j is None else j
-    worst = 0.0
-    for i in range(game.pursuers):
-        worst = max(worst, _duration_one(x0[i].tolist(), w[i].tolist(), x1[i].tolist(), v, a, jerk, limits.norm,
-                                         model))
-    return worst
+    starts_, targets_, velocities = x0.tolist(), x1.tolist(), w.tolist()
+    if limits.norm == "euclidean" and start_velocities is None:  # straight lines: 1-DoF, exact
+        return max((_Otg.straight_duration(d, v, a, jerk) if d > 0 else 0.0)
+                   for d in (math.hypot(q[0] - p[0], q[1] - p[1]) for p, q in zip(starts_, targets_)))
+    model = "inner" if bound == "upper" else "outer"
+    return max(_duration_one(p, u, q, v, a, jerk, limits.norm, model) for p, u, q in zip(starts_, velocities, targets_))
 
 
 def _duration_one(x0, w, x1, v, a, jerk, norm, model) -> float:
     """The duration of `_plan_one`'s plan from a moving start, without building it (reused Ruckig
     objects, plain lists: the hot path of `transition_time`); inf on failure."""
-    from ruckig import ControlInterface, Result
-
-    good = (Result.Working, Result.Finished)
+    ControlInterface, good = _ruckig_enums()
     if norm == "euclidean" and w[0] == 0.0 and w[1] == 0.0:  # at rest: the straight line, exact
         dist = math.hypot(x1[0] - x0[0], x1[1] - x0[1])
         return _Otg.straight_duration(dist, v, a, jerk) if dist > 0 else 0.0
@@ -320,12 +329,14 @@ def _duration_one(x0, w, x1, v, a, jerk, norm, model) -> float:
         start = [x0[0] + run * w[0] / speed, x0[1] + run * w[1] / speed]
         w = [w[0] / speed * v * scale, w[1] / speed * v * scale]
     otg, inp, tr = _Otg.reused(2)
-    inp.control_interface = ControlInterface.Position
-    inp.current_position, inp.current_velocity, inp.current_acceleration = start, w, [0.0, 0.0]
-    inp.target_position, inp.target_velocity, inp.target_acceleration = x1, [0.0, 0.0], [0.0, 0.0]
-    inp.max_velocity, inp.max_acceleration = [v * scale] * 2, [a * scale] * 2
-    inp.max_jerk = [jerk * scale] * 2
-    inp.minimum_duration = None
+    bounds = (v * scale, a * scale, jerk * scale)
+    if _Otg.position_bounds != bounds:  # the fields that stay fixed between calls, set once
+        inp.control_interface = ControlInterface.Position
+        inp.current_acceleration, inp.target_velocity, inp.target_acceleration = [0.0, 0.0], [0.0, 0.0], [0.0, 0.0]
+        inp.max_velocity, inp.max_acceleration, inp.max_jerk = [bounds[0]] * 2, [bounds[1]] * 2, [bounds[2]] * 2
+        inp.minimum_duration = None
+        _Otg.position_bounds = bounds
+    inp.current_position, inp.current_velocity, inp.target_position = start, w, x1
     try:
         if otg.calculate(inp, tr) not in good:
             return _INF

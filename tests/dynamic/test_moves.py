@@ -42,6 +42,16 @@ def test_moving_start_inner_time_is_bracketed_and_feasible(w, a):
     assert np.allclose(tr.velocities[0], w)
 
 
+def test_reused_ruckig_input_keeps_no_bounds_between_calls():
+    # transition_time sets the reused input's bounds only when they change: interleaving two
+    # limits must give each call its own fresh-plan time
+    w = np.array([[0.2, -0.1], [0.0, 0.3]])
+    fresh = {a: plan_transition(X0, X1, GAME, Limits(a), start_velocities=w).duration for a in (0.7, 4.0)}
+    for a in (0.7, 4.0, 0.7, 4.0):
+        assert transition_time(X0, X1, GAME, Limits(a), start_velocities=w) == pytest.approx(fresh[a], rel=1e-12)
+    assert fresh[0.7] > fresh[4.0]
+
+
 def test_fixed_duration():
     lim = Limits(2.0)
     short = plan_transition(X0, X1, GAME, lim, duration=1.0)
