@@ -155,8 +155,7 @@ def end_discs(e: np.ndarray, T: float, a: float, rho_w: float) -> tuple[np.ndarr
     x0 = (dist ** 2 + r1 ** 2 - r2 ** 2) / (2 * safe_dist)
     lens = (dist > 0) & (x0 >= 0) & (x0 <= dist) & (x0 <= r1)
     chord = np.sqrt(np.maximum(r1 ** 2 - np.minimum(x0, r1) ** 2, 0.0))
-    along = np.where(lens, x0, dist)
-    centres = np.stack([np.zeros_like(c), c, unit * along[..., None]])
+    centres = np.stack([np.zeros_like(c), c, np.where(lens[..., None], unit * x0[..., None], c)])
     radii = np.stack([np.full(dist.shape, r1), np.full(dist.shape, r2), np.where(lens, chord, r2)])
     return centres, radii
 

@@ -103,6 +103,19 @@ def _end_discs(e, T, a, rho_w):
     return discs
 
 
+def _covering_corners(shift) -> list:
+    """Lower-left cells `(2,)` of the 2x2 blocks that hold a cell moved by `shift` (cells): the
+    floor, and where `shift` lies within rounding (1e-9 cells) of an integer also the other
+    block that holds it up to that rounding (absorbed by `eps`), so no rounding of the centre
+    decides the verdict."""
+    options = []
+    for x in shift:
+        n = math.floor(x)
+        near = [n] + ([n - 1] if x - n < 1e-9 else []) + ([n + 1] if n + 1 - x < 1e-9 else [])
+        options.append(near)
+    return [np.array([i, j]) for i in options[0] for j in options[1]]
+
+
 def _arrival(cert, safe_t, far_t, v, a, T, eps, valid):
     """States whose every end state after a pass of time `T` is safe at the target: for each
     pair of velocity cells `(W, W')` within set distance `a T`, the end position lies in one of
@@ -127,10 +140,12 @@ def _arrival(cert, safe_t, far_t, v, a, T, eps, valid):
         di = np.maximum(np.abs(cells[:, 0] - p2) - 1, 0) * hv
         dj = np.maximum(np.abs(cells[:, 1] - q2) - 1, 0) * hv
         for p, q in cells[np.sqrt(di * di + dj * dj) <= a * T + eps]:
-            discs = _end_discs(wc[p2, q2] - wc[p, q], T, a, rho_w)
-            offsets = np.array([pad + np.floor((wc[p, q] * T + centre) / hx) for centre, _ in discs], np.int64)
-            clear_unsafe_ends(dist, capped, offsets, np.array([(radius + eps) / hx for _, radius in discs]),
-                              out[:, :, p, q])
+            offsets, radii = [], []
+            for centre, radius in _end_discs(wc[p2, q2] - wc[p, q], T, a, rho_w):
+                for corner in _covering_corners((wc[p, q] * T + centre) / hx):
+                    offsets.append(pad + corner)
+                    radii.append((radius + eps) / hx)
+            clear_unsafe_ends(dist, capped, np.array(offsets, np.int64), np.array(radii), out[:, :, p, q])
     return out
 
 

@@ -119,6 +119,28 @@ def test_the_chord_disc_holds_the_lens():
     assert used > 5  # the chord disc is smaller than both discs for many velocity changes
 
 
+def test_checker_blocks_hold_the_moved_cell_whatever_the_rounding():
+    """A moved cell is held by the 2x2 block at the floor of its shift; within rounding of an
+    integer the checker also tries the neighbouring block, so two roundings of one centre
+    (solver and checker compute it apart) cannot disagree."""
+    from kpdyn.dynamic.safeset_check import _covering_corners
+
+    for x in (3.0, 3.0 - 1e-15, 3.0 + 1e-15, -2.0 - 1e-14, 0.5, 7.25):
+        corners = _covering_corners(np.array([x, 0.5]))
+        for corner in corners:  # the moved cell [x, x + 1] lies in [c, c + 2], up to 1e-9
+            assert corner[0] - 1e-9 <= x and x + 1 <= corner[0] + 2 + 1e-9
+        assert any(corner[0] == math.floor(x) for corner in corners)
+        assert len(corners) == (2 if abs(x - round(x)) < 1e-9 else 1)
+
+
+@pytest.mark.slow
+def test_solver_certificate_passes_the_checker_where_a_shift_rounds_to_an_integer():
+    # k found by a trace: a velocity-cell centre shift lands within rounding of a cell boundary
+    game = kpdyn.Game(SQUARE, 1, 0.7815625000000002, capture_radius=0.05)
+    result = dynamic_safe_set(game, Limits(0.25), hx=0.07, hv=0.15 * 0.7815625000000002)
+    assert result.success and check_dynamic_safe_set(game, Limits(0.25), result.certificate).ok
+
+
 @pytest.fixture(scope="module")
 def certificate():
     game = kpdyn.Game(SQUARE, 1, 0.65, capture_radius=0.05)
