@@ -45,6 +45,10 @@ def _parser() -> argparse.ArgumentParser:
                        help="dynamic game: certify against pursuers up to this far off their plan (distance)")
     accel.add_argument("--reaction-delay", type=float, default=None,
                        help="dynamic game: certify against pursuers that answer a pass this late (time)")
+    accel.add_argument("--dynamic-cells", type=_cell_pair, default=None, metavar="HX,HV",
+                       help="dynamic game, one pursuer: position and velocity cell sides of the evader's "
+                            "position-velocity grid (distance, distance/time; default 3.5 %% of the layout "
+                            "diameter and 0.15 min(v_p, v_e))")
     evader = _Parser(add_help=False)
     evader.add_argument("--evader", choices=["auto", "angular", "grid", "none"], default="auto",
                         help="evader certificates: auto (angular, then the grid safe set for m = 1, or m = 2 "
@@ -85,6 +89,9 @@ def _parser() -> argparse.ArgumentParser:
     r.add_argument("--k-max", type=float, default=2.0, help="largest speed ratio searched (default 2)")
     r.add_argument("--no-dynamic-evader", action="store_true",
                    help="evader certificates from the kinematic game only (no position-velocity grid)")
+    r.add_argument("--dynamic-cells", type=_cell_pair, default=None, metavar="HX,HV",
+                   help="cell sides of the position-velocity grid (distance, distance/time; default 3.5 %% of "
+                        "the layout diameter and 0.15 min(v_p, v_e))")
     r.add_argument("--out", default=None, help="write the trace (netCDF) and its certificates beside it")
     r.add_argument("--plot", default=None, help="write the win-region map (.png, .pdf or .svg)")
     w = sub.add_parser("sweep", help="run a study file (TOML) and write its results (netCDF)")
@@ -193,7 +200,7 @@ def _regions_command(args, layout) -> int:
             raise InvalidInputError(f"{flag} must end in {' or '.join(suffixes)}, got {value!r}")
     problem = RegionsProblem(layout, args.pursuers, args.capture_radius, args.evader_speed, not args.no_wait,
                              args.method, args.evader, args.cell_size, not args.no_dynamic_evader, args.tol,
-                             args.k_max)
+                             args.k_max, args.dynamic_cells)
     start = time.perf_counter()
 
     def report(probe):
@@ -227,13 +234,24 @@ def _accelerations(text: str) -> list[float]:
 _FLAGS = {"layout": "--layout", "pursuers": "--pursuers", "pursuer_speed": "--speed", "evader_speed": "--evader-speed",
           "capture_radius": "--capture-radius", "max_acceleration": "--max-acceleration",
           "max_jerk": "--max-jerk", "tol": "--tol", "scan": "--scan", "h": "--cell-size", "creep": "--creep",
-          "position_error": "--position-error", "reaction_delay": "--reaction-delay",
+          "position_error": "--position-error", "reaction_delay": "--reaction-delay", "dynamic_cells": "--dynamic-cells",
           "width": "--width", "rows": "--rows", "max_rows": "--max-rows", "budget": "--budget", "k_max": "--k-max"}
+
+
+def _cell_pair(text: str) -> tuple[float, float]:
+    """`--dynamic-cells HX,HV` as two floats (checked for sign by the API)."""
+    parts = text.split(",")
+    try:
+        if len(parts) != 2:
+            raise ValueError
+        return float(parts[0]), float(parts[1])
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be two numbers HX,HV, got {text!r}") from None
 
 
 def _dynamic_options(args) -> dict:
     """The dynamic-only flags that were given (the API refuses them without --max-acceleration)."""
-    names = ("creep", "position_error", "reaction_delay")
+    names = ("creep", "position_error", "reaction_delay", "dynamic_cells")
     return {name: getattr(args, name) for name in names if getattr(args, name, None) is not None}
 
 

@@ -24,7 +24,7 @@ def _dynamic_only(limits, **options):
 
 def solve(game: Game, *, limits=None, method: str = "general", tol: float = MARGIN_TOL, max_rounds: int = 16,
           evader: str = "auto", h: float | None = None, progress=None, cruise_ladder=_UNSET, creep=_UNSET,
-          position_error=_UNSET, reaction_delay=_UNSET):
+          position_error=_UNSET, reaction_delay=_UNSET, dynamic_cells=_UNSET):
     """Certified verdict for `game`, a `kpdyn.Solution`; with `limits` (a `kpdyn.Limits`) for
     acceleration-bounded pursuers (`kpdyn.dynamic.solve`), else the kinematic game
     (`kpdyn.kinematic.solve`, which documents every option).
@@ -36,13 +36,16 @@ def solve(game: Game, *, limits=None, method: str = "general", tol: float = MARG
     fractions of the pursuer speed to try when full speed is not certified; `creep` (dynamic game
     only): braking time from the creep speed of repositions and close-ins, as a fraction of the
     shortest pass time (None: they go at full speed); `position_error` (distance) and
-    `reaction_delay` (time), dynamic game only: execution errors the strategy must tolerate.
+    `reaction_delay` (time), dynamic game only: execution errors the strategy must tolerate;
+    `dynamic_cells` (dynamic game only): `(hx, hv)`, the position (distance) and velocity
+    (distance / time) cell sides of the position-velocity evader grid (default
+    `kpdyn.dynamic.evader.default_cells`).
 
     Refused up front (`InvalidInputError`): more than `n(n-1)` pursuers for `n` anchors, and a
     pursuer-strategy search beyond `n = 64` anchors (`n = 32` with two or more pursuers).
     """
     ladder = _dynamic_only(limits, cruise_ladder=cruise_ladder, creep=creep, position_error=position_error,
-                           reaction_delay=reaction_delay)
+                           reaction_delay=reaction_delay, dynamic_cells=dynamic_cells)
     options = dict(method=method, tol=tol, max_rounds=max_rounds, evader=evader, h=h, progress=progress)
     if limits is None:
         from .kinematic.solve import solve as kinematic
@@ -57,7 +60,7 @@ def critical_speed(layout: Layout, pursuers: int, *, limits=None, tol: float = 1
                    capture_radius: float = 0.0, method: str = "general", k_max: float = 2.0, scan: int = 4,
                    progress=None, evader: str = "auto", h: float | None = None, max_rounds: int = 16,
                    cruise_ladder=_UNSET, solver=None, evader_waits: bool = True, creep=_UNSET,
-                   position_error=_UNSET, reaction_delay=_UNSET):
+                   position_error=_UNSET, reaction_delay=_UNSET, dynamic_cells=_UNSET):
     """Certified bracket `kpdyn.SpeedBracket` of the critical speed ratio k* of `layout` with
     `pursuers` pursuers; with `limits` for the dynamic game (`kpdyn.dynamic.critical_speed`), else
     the kinematic one (`kpdyn.kinematic.critical_speed`, which documents the search).
@@ -66,13 +69,13 @@ def critical_speed(layout: Layout, pursuers: int, *, limits=None, tol: float = 1
     `method`, `evader`, `h`, `max_rounds`: as in `solve`; `k_max`: highest speed ratio probed;
     `scan`: probes below the bisected bracket; `progress`: None, True (lines on stderr for a long
     run) or `progress(k, solution)` after each probe; `cruise_ladder`, `creep`, `position_error`,
-    `reaction_delay`: dynamic game only (see `solve`);
+    `reaction_delay`, `dynamic_cells`: dynamic game only (see `solve`);
     `solver` (kinematic game only): another decider of each probe, `solver(game, method=...,
     evader="none", max_rounds=...)` returning an object with an `outcome`; `evader_waits=False`:
     the evader must pass at once on every arrival (see `kpdyn.Game`).
     """
     ladder = _dynamic_only(limits, cruise_ladder=cruise_ladder, creep=creep, position_error=position_error,
-                           reaction_delay=reaction_delay)
+                           reaction_delay=reaction_delay, dynamic_cells=dynamic_cells)
     if solver is not None:
         if limits is not None:
             raise InvalidInputError("solver applies to the kinematic game only (the dynamic one decides its probes "

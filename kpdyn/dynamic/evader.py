@@ -10,12 +10,13 @@ from __future__ import annotations
 
 from ..errors import InvalidInputError
 from ..game import Game
+from ..validation import positive
 from ..kinematic.evader_verdict import MEMORY_LIMIT
 from .limits import Limits
 from .safeset import dynamic_safe_set, estimate_dynamic_bytes
 from .safeset_check import check_dynamic_safe_set
 
-__all__ = ["INERTIA_LIMIT", "default_cells", "uses_dynamic_grid", "dynamic_grid_certificate"]
+__all__ = ["INERTIA_LIMIT", "default_cells", "dynamic_cell_sides", "uses_dynamic_grid", "dynamic_grid_certificate"]
 
 INERTIA_LIMIT = 20.0  # a L_min / v_e^2 above which the dynamic grid is not tried in "auto"
 
@@ -27,6 +28,17 @@ def default_cells(game: Game) -> tuple[float, float]:
     return 0.035 * game.layout.scale, 0.15 * min(game.pursuer_speed, game.evader_speed)
 
 
+def dynamic_cell_sides(cells) -> tuple[float, float] | None:
+    """`cells` as `(hx, hv)`, two positive numbers (distance, distance / time), or None (defaults)."""
+    if cells is None:
+        return None
+    try:
+        hx, hv = cells
+    except (TypeError, ValueError):
+        raise InvalidInputError(f"dynamic_cells must be two numbers (hx, hv), got {cells!r}") from None
+    return positive("dynamic_cells hx", hx), positive("dynamic_cells hv", hv)
+
+
 def uses_dynamic_grid(evader: str, game: Game, limits: Limits) -> bool:
     """Whether `evader` asks for the dynamic grid in this game."""
     if game.pursuers != 1 or limits.norm != "euclidean" or evader not in ("auto", "grid"):
@@ -35,15 +47,14 @@ def uses_dynamic_grid(evader: str, game: Game, limits: Limits) -> bool:
     return evader == "grid" or inertia <= INERTIA_LIMIT
 
 
-def dynamic_grid_certificate(game: Game, limits: Limits, evader: str, *, hx=None, hv=None,
+def dynamic_grid_certificate(game: Game, limits: Limits, evader: str, *, cells=None,
                              memory_limit: float = MEMORY_LIMIT, progress=None):
-    """`(certificate or None, message)`: the dynamic grid safe set, re-checked by
-    `check_dynamic_safe_set`. With `evader="auto"` a grid over `memory_limit` gives None;
-    `progress(sweep, changed)` is called after each sweep."""
+    """`(certificate or None, message)`: the dynamic grid safe set on `cells = (hx, hv)` (default
+    `default_cells`), re-checked by `check_dynamic_safe_set`. With `evader="auto"` a grid over
+    `memory_limit` gives None; `progress(sweep, changed)` is called after each sweep."""
     if not uses_dynamic_grid(evader, game, limits):
         return None, ""
-    dx, dv = default_cells(game)
-    hx, hv = hx or dx, hv or dv
+    hx, hv = dynamic_cell_sides(cells) or default_cells(game)
     if evader == "auto" and estimate_dynamic_bytes(game, hx, hv) > memory_limit:
         return None, "dynamic grid skipped: over the memory limit"
     try:

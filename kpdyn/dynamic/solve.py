@@ -19,7 +19,7 @@ from ..kinematic.critical import critical_speed as _kinematic_critical_speed
 from ..kinematic.evader_verdict import angular_certificate, evader_low, grid_certificate
 from ..kinematic.evader_verdict import grid_speed_bound
 from ..numerics import MARGIN_TOL
-from .evader import dynamic_grid_certificate, uses_dynamic_grid
+from .evader import dynamic_cell_sides, dynamic_grid_certificate, uses_dynamic_grid
 from ..kinematic.solve import Solution, check_options, solve_with
 from ..outcome import Outcome
 from ..kinematic.strategy import Tolerances
@@ -92,7 +92,8 @@ def _rung_timings(timings, fraction, sol):
 
 def solve(game: Game, limits: Limits, *, method: str = "general", tol: float = MARGIN_TOL, max_rounds: int = 16,
           cruise_ladder=CRUISE_LADDER, evader: str = "auto", h: float | None = None, progress=None,
-          creep: float | None = CREEP, position_error: float = 0.0, reaction_delay: float = 0.0) -> Solution:
+          creep: float | None = CREEP, position_error: float = 0.0, reaction_delay: float = 0.0,
+          dynamic_cells=None) -> Solution:
     """Decide `game` for pursuers bounded by `limits` (see `kpdyn.kinematic.solve` for the options).
 
     `limits` may bound the jerk (the moves are then jerk-limited S-curves, `motion_models`) and may
@@ -110,6 +111,9 @@ def solve(game: Game, limits: Limits, *, method: str = "general", tol: float = M
     The evader certificates (`evader`, `h`: see `kpdyn.kinematic.solve`) are the kinematic ones,
     valid here because bounded acceleration only weakens the pursuers. They are tried in the game
     itself only, never in a slower cruise game (an evader win there says nothing about this one).
+    The position-velocity grid (one pursuer) uses `dynamic_cells = (hx, hv)` (distance, distance
+    / time; default `kpdyn.dynamic.evader.default_cells`); finer cells certify more and cost about
+    `(1/hx)^2 (1/hv)^2`.
 
     Repositions and close-ins *creep* (`model`): braking from their speed takes `creep` times
     the shortest pass time (None: they go at full speed, braking takes `v/a`). The speed, the
@@ -130,6 +134,7 @@ def solve(game: Game, limits: Limits, *, method: str = "general", tol: float = M
     ladder = _ladder(cruise_ladder)
     creep = _creep(creep)
     tolerates = Tolerances(position_error, reaction_delay)
+    cells = dynamic_cell_sides(dynamic_cells)
     check_options(game, method=method, tol=tol, max_rounds=max_rounds, evader=evader, h=h)
     report = reporter(progress)
     timings = {}
@@ -141,7 +146,7 @@ def solve(game: Game, limits: Limits, *, method: str = "general", tol: float = M
                 game, evader, h=h, progress=sweeps(report, "grid certificate")))
         if cert is None:
             cert, note = _timed(timings, "dynamic grid certificate", report, lambda: dynamic_grid_certificate(
-                game, limits, evader, progress=sweeps(report, "dynamic grid certificate")))
+                game, limits, evader, cells=cells, progress=sweeps(report, "dynamic grid certificate")))
         if cert is not None:
             return Solution(game, Outcome.EVADER, method, None, cert, None, cert.reason, timings, limits=limits)
         return Solution(game, Outcome.UNDECIDED, method, None, None, None,
@@ -163,7 +168,7 @@ def solve(game: Game, limits: Limits, *, method: str = "general", tol: float = M
             return replace(sol, game=game, message=sol.message + note,
                            stats={**sol.stats, "cruise speed": cruise.pursuer_speed}, timings=timings)
     cert, note = _timed(timings, "dynamic grid certificate", report, lambda: dynamic_grid_certificate(
-        game, limits, evader, progress=sweeps(report, "dynamic grid certificate")))
+        game, limits, evader, cells=cells, progress=sweeps(report, "dynamic grid certificate")))
     if cert is not None:
         return Solution(game, Outcome.EVADER, method, first.strategy, cert, first.check, cert.reason, timings,
                         first.stats, limits)
@@ -186,12 +191,12 @@ def critical_speed(layout: Layout, pursuers: int, limits: Limits, *, tol: float 
                    progress=None, evader: str = "auto", h: float | None = None, max_rounds: int = 16,
                    cruise_ladder=CRUISE_LADDER, known_low=None, evader_waits: bool = True,
                    creep: float | None = CREEP, position_error: float = 0.0,
-                   reaction_delay: float = 0.0) -> SpeedBracket:
+                   reaction_delay: float = 0.0, dynamic_cells=None) -> SpeedBracket:
     """Bracket the critical speed ratio with pursuers bounded by `limits`.
 
     Options as `kpdyn.kinematic.critical_speed` (`tol`, `capture_radius`, `method`, `progress`,
-    `evader`, `h`, `known_low`...), plus `cruise_ladder`, `creep`, `position_error` and
-    `reaction_delay` (see `solve`).
+    `evader`, `h`, `known_low`...), plus `cruise_ladder`, `creep`, `position_error`,
+    `reaction_delay` and `dynamic_cells` (see `solve`).
     The acceleration bound is in distance / time^2, the same units as the layout and speeds.
 
     `low` is the kinematic evader bound (valid here: bounded acceleration only weakens the
@@ -202,6 +207,7 @@ def critical_speed(layout: Layout, pursuers: int, limits: Limits, *, tol: float 
     ladder = _ladder(cruise_ladder)
     creep = _creep(creep)
     Tolerances(position_error, reaction_delay)  # validated before any work
+    cells = dynamic_cell_sides(dynamic_cells)
     options = dict(tol=tol, evader_speed=evader_speed, capture_radius=capture_radius, method=method, k_max=k_max,
                    scan=scan, progress=progress, evader=evader, h=h, max_rounds=max_rounds, evader_waits=evader_waits)
     tol, k_max = _check_bracket_options(layout, pursuers, options)
@@ -214,7 +220,7 @@ def critical_speed(layout: Layout, pursuers: int, limits: Limits, *, tol: float 
     probe_game = Game(layout, pursuers, max(known[0], tol) * evader_speed, evader_speed, capture_radius, waits)
     if uses_dynamic_grid(evader, probe_game, limits):
         def certify(game):
-            return dynamic_grid_certificate(game, limits, "grid")
+            return dynamic_grid_certificate(game, limits, "grid", cells=cells)
 
         k, dyn_cert, _ = grid_speed_bound(layout, pursuers, low=known[0], high=k_max, tol=max(tol, 0.01),
                                           evader_speed=evader_speed, capture_radius=capture_radius, certify=certify,
@@ -224,6 +230,6 @@ def critical_speed(layout: Layout, pursuers: int, limits: Limits, *, tol: float 
 
     def solver(game, **opts):  # the cruise ladder keeps the probes closer to monotone in k
         return solve(game, limits, cruise_ladder=ladder, creep=creep, position_error=position_error,
-                     reaction_delay=reaction_delay, **opts)
+                     reaction_delay=reaction_delay, dynamic_cells=cells, **opts)
 
     return _kinematic_critical_speed(layout, pursuers, solver=solver, known_low=known, **options)

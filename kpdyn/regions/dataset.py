@@ -79,6 +79,7 @@ def to_dataset(regions: WinRegions, certificates: dict | None = None):
         attrs={"layout": p.layout.name or "(points)", "pursuers": p.pursuers, "capture_radius": p.capture_radius,
                "evader_speed": p.evader_speed, "evader_waits": int(p.evader_waits), "method": p.method,
                "evader": p.evader, "dynamic_evader": int(p.dynamic_evader), "tol": p.tol, "k_max": p.k_max,
+               "dynamic_cells": "default" if p.dynamic_cells is None else f"{p.dynamic_cells[0]:g},{p.dynamic_cells[1]:g}",
                "shortest_lane": p.layout.shortest_lane,
                "kinematic_low": regions.kinematic.low, "kinematic_high": regions.kinematic.high,
                "kinematic_low_kind": regions.kinematic.low_kind,

@@ -44,8 +44,8 @@ class RegionsProblem:
     """What a trace is about: the layout, `pursuers`, `capture_radius` (distance),
     `evader_speed` (distance / time), the evader's waiting rule, the synthesis method, the evader
     certificates allowed (`evader`, `h` as in `kpdyn.critical_speed`; `dynamic_evader`: also the
-    position-velocity grid where it applies), the boundary resolution `tol` (speed ratio) and the
-    largest speed ratio searched, `k_max`."""
+    position-velocity grid where it applies, on `dynamic_cells = (hx, hv)` or the defaults), the
+    boundary resolution `tol` (speed ratio) and the largest speed ratio searched, `k_max`."""
 
     layout: Layout
     pursuers: int
@@ -58,6 +58,7 @@ class RegionsProblem:
     dynamic_evader: bool = True
     tol: float = 0.01
     k_max: float = 2.0
+    dynamic_cells: tuple[float, float] | None = None
 
     def __post_init__(self):
         if not isinstance(self.layout, Layout):
@@ -70,7 +71,10 @@ class RegionsProblem:
         object.__setattr__(self, "k_max", positive("k_max", self.k_max))
         if self.h is not None:
             object.__setattr__(self, "h", positive("h", self.h))
+        from ..dynamic.evader import dynamic_cell_sides
         from ..kinematic.evader_verdict import check_evader_method
+
+        object.__setattr__(self, "dynamic_cells", dynamic_cell_sides(self.dynamic_cells))
         from ..kinematic.solve import METHODS
 
         check_evader_method(self.evader)
@@ -229,7 +233,7 @@ class _Tracer:
         from ..dynamic.limits import Limits
 
         t0 = time.perf_counter()
-        cert, _ = dynamic_grid_certificate(self.p.game(k), Limits(a), "grid")
+        cert, _ = dynamic_grid_certificate(self.p.game(k), Limits(a), "grid", cells=self.p.dynamic_cells)
         self._record(a, k, "evader", cert is not None, t0)
         return cert
 

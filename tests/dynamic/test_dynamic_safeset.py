@@ -158,6 +158,26 @@ def test_inertia_saves_the_evader_above_the_kinematic_critical_speed(certificate
     assert sol.outcome == "evader" and sol.evader_certificate.kind == "dynamic safe set"
 
 
+def test_solve_takes_the_grid_cells_it_is_given(certificate, capsys):
+    from kpdyn.cli import main
+
+    game, limits, _ = certificate
+    sol = kpdyn.solve(game, limits=limits, cruise_ladder=(1.0,), dynamic_cells=(0.1, 0.2))
+    assert sol.outcome == "evader" and sol.evader_certificate.positions.h == 0.1
+    assert sol.evader_certificate.velocities.h == 0.2
+    for bad in ((0.1,), (0.1, -0.2), (0.1, float("nan")), "0.1"):
+        with pytest.raises(InvalidInputError, match="dynamic_cells"):
+            kpdyn.solve(game, limits=limits, dynamic_cells=bad)
+    with pytest.raises(InvalidInputError, match="dynamic game only"):
+        kpdyn.solve(game, dynamic_cells=(0.1, 0.2))
+    args = ["solve", "--layout", "regular:4", "--pursuers", "1", "--capture-radius", "0.05", "--speed", "0.65",
+            "--max-acceleration", "0.25"]
+    assert main(args + ["--dynamic-cells", "0.1,0"]) == 2
+    assert "--dynamic-cells hv must be" in capsys.readouterr().err
+    with pytest.raises(SystemExit):  # argparse: not two numbers
+        main(args + ["--dynamic-cells", "0.1"])
+
+
 def test_checker_holds_for_weaker_pursuers_only(certificate):
     game, limits, cert = certificate
     assert check_dynamic_safe_set(game.with_speed(0.5), Limits(0.1), cert).ok
