@@ -39,6 +39,8 @@ class MotionModel(Protocol):
 
     def rest_to_rest_time(self, distance): ...
 
+    def peak_speed(self, distance: float) -> float: ...
+
     def brake_time(self, creep: float) -> float: ...
 
     def brake_offset(self, creep: float) -> float: ...
@@ -63,6 +65,10 @@ class DoubleIntegrator:
     def rest_to_rest_time(self, distance):
         d, v, a = np.asarray(distance, float), self.speed, self.acceleration
         return np.where(d <= v * v / a, 2.0 * np.sqrt(d / a), d / v + v / a)
+
+    def peak_speed(self, distance: float) -> float:
+        """Top speed of the time-optimal rest-to-rest move over `distance`: `min(v, sqrt(a d))`."""
+        return min(self.speed, math.sqrt(self.acceleration * max(float(distance), 0.0)))
 
     def brake_time(self, creep: float) -> float:
         return min(creep, self.speed) / self.acceleration
@@ -108,15 +114,23 @@ class JerkLimited:
         T = self.ramp_time
         return np.where(t <= T, ramp, self.ramp_distance + v * (t - T))
 
-    def rest_to_rest_time(self, distance):
-        d = np.asarray(distance, float)
+    def _peaks(self, d):
+        """Top speed of the rest-to-rest S-curve over distances `d` (vectorised): `v` once `d`
+        holds both ramps, else the `w` with `d = w T_w(w)`."""
+        d = np.maximum(np.asarray(d, float), 0.0)
         v, a, j = self.speed, self.acceleration, self.jerk
-        full = d >= 2 * self.ramp_distance  # reaches top speed
-        # otherwise the peak speed w solves d = w T_w(w)
         w_acc = 0.5 * a * (-a / j + np.sqrt(a * a / (j * j) + 4 * d / a))  # if w >= a^2/j
         w_jerk = (0.5 * d * math.sqrt(j)) ** (2.0 / 3.0)
         w = np.where(w_acc >= a * a / j, w_acc, w_jerk)
-        return np.where(full, d / v + self.ramp_time, 2.0 * self._ramp(np.minimum(w, v)))
+        return np.where(d >= 2 * self.ramp_distance, v, np.minimum(w, v))
+
+    def peak_speed(self, distance: float) -> float:
+        return float(self._peaks(distance))
+
+    def rest_to_rest_time(self, distance):
+        d = np.asarray(distance, float)
+        full = d >= 2 * self.ramp_distance  # reaches top speed
+        return np.where(full, d / self.speed + self.ramp_time, 2.0 * self._ramp(self._peaks(d)))
 
     def rest_to_rest_distance(self, time):
         """Inverse of `rest_to_rest_time` (monotone), by bisection to 1e-13 relative."""

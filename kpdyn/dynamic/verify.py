@@ -17,7 +17,6 @@ at `caps.creep`, every move at most at `caps.speed` and `caps.acceleration`. The
 
 from __future__ import annotations
 
-import math
 import time
 from dataclasses import dataclass, field
 
@@ -31,6 +30,7 @@ from ..validation import require_game, require_limits
 from .interception import inner_lanes, lane_margin_from_rest
 from .limits import Limits
 from .model import walk_points
+from .motion_models import model_for
 from .profiles import rest_to_rest_time, stopping_time
 
 __all__ = ["EdgeRow", "HoldRow", "VerifyReport", "verify"]
@@ -99,11 +99,6 @@ def _brake(speed: float, limits: Limits) -> float:
     return 0.0 if speed <= 0 else stopping_time(speed, limits)
 
 
-def _peak(d: float, v: float, a: float) -> float:
-    """Peak speed of a rest-to-rest move over `d` at speed cap `v` and acceleration `a` (no jerk)."""
-    return min(v, math.sqrt(a * d))
-
-
 @dataclass(frozen=True, eq=False)
 class _Capped:
     """The game and limits the strategy plays under its caps, with memoised inner regions.
@@ -167,7 +162,8 @@ def _node_move(c: _Capped, nodes, node) -> _NodeMove | None:
     else:
         y, kind = np.asarray(nodes[node.reposition].positions, float), "reposition"
     lengths = np.hypot(*(y - x).T)
-    delays = [_brake(_peak(d, c.creep, c.acceleration), c.limits) for d in lengths]
+    creeping = model_for(c.creep, c.plain)  # the peak speed of the double-integrator move (jerk only lowers it)
+    delays = [_brake(creeping.peak_speed(d), c.limits) for d in lengths]
     return _NodeMove(s, kind, x, y, lengths, delays)
 
 

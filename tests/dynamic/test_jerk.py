@@ -39,6 +39,26 @@ def test_closed_forms_match_ruckig(v, a, jerk_ratio):
     assert model.ramp_distance == pytest.approx(float(reach_distance(model.ramp_time, v, lim)), abs=1e-9)
 
 
+@settings(max_examples=20, deadline=None)
+@given(st.floats(0.2, 3.0), st.floats(0.5, 10.0), st.floats(0.3, 300.0), st.floats(1e-3, 4.0))
+def test_peak_speeds_match_ruckig_moves(v, a, jerk_ratio, d):
+    """The peak speed of each model's rest-to-rest move is the top of Ruckig's time-optimal
+    profile (sampled at 4001 times: tolerance the speed change over one sample, plus 1e-9)."""
+    from ruckig import InputParameter, Result, Ruckig, Trajectory
+
+    for model, jerk in ((DoubleIntegrator(v, a), math.inf), (JerkLimited(v, a, jerk_ratio * a), jerk_ratio * a)):
+        inp = InputParameter(1)
+        inp.current_position, inp.target_position = [0.0], [d]
+        inp.max_velocity, inp.max_acceleration, inp.max_jerk = [v], [a], [jerk]
+        tr = Trajectory(1)
+        assert Ruckig(1).calculate(inp, tr) in (Result.Working, Result.Finished)
+        times = np.linspace(0.0, tr.duration, 4001)
+        top = max(tr.at_time(float(t))[1][0] for t in times)
+        step = a * tr.duration / 4000
+        assert top - step - 1e-9 <= model.peak_speed(d) <= top + step + 1e-9
+    assert JerkLimited(v, a, jerk_ratio * a).peak_speed(d) <= DoubleIntegrator(v, a).peak_speed(d) + 1e-12
+
+
 def test_double_integrator_model_is_the_closed_form():
     m = DoubleIntegrator(1.0, 2.0)
     assert isinstance(model_for(1.0, Limits(2.0)), DoubleIntegrator)
