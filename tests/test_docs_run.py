@@ -80,6 +80,13 @@ QUICK = {
         "kpdyn regions --layout regular:4 --pursuers 1 --capture-radius 0.05 --accelerations 5:50 --rows 2 "
         "--max-rows 2 --tol 0.05 --no-dynamic-evader",
     "kpdyn sweep examples/study_regions.toml": "kpdyn sweep examples/quick_regions.toml",
+    # position-velocity certificates of the square, made small (the originals are NOT_RUN)
+    "kpdyn solve --layout regular:4 --pursuers 1 --capture-radius 0.05 --speed 2 --max-acceleration 0.25 "
+    "--save a025.json": "kpdyn solve --layout regular:4 --pursuers 1 --capture-radius 0.05 --speed 0.65 "
+                        "--max-acceleration 0.25 --dynamic-cells 0.1,0.2 --save a025.json",
+    "kpdyn solve --layout regular:4 --pursuers 1 --capture-radius 0.05 --speed 1 --max-acceleration 0.5 "
+    "--dynamic-cells 0.025,0.1": "kpdyn solve --layout regular:4 --pursuers 1 --capture-radius 0.05 --speed 0.65 "
+                                 "--max-acceleration 0.25 --dynamic-cells 0.1,0.2",
     "kpdyn plot examples/results/regions.nc --out maps.png": "kpdyn plot examples/results/quick_regions.nc --out maps.png",
 }
 SLOW = {  # run as written, in the slow suite only
@@ -97,11 +104,18 @@ NOT_RUN = {  # times on 2 shared cores
     "kpdyn sweep STUDY.toml --scheduler tcp://host:8786": "needs a running dask.distributed scheduler",
     "python examples/03_dynamic_speed_curve.py --out k_star.png": "six brackets of the pentagon, m = 2: over half an hour",
     "kpdyn regions --layout regular:4 --pursuers 1 --capture-radius 0.05 --accelerations 0.25:1000":
-        "the square's trace with the position-velocity grid: about 45 minutes (docs/win-regions.md)",
+        "the square's trace with the position-velocity grid: 26 minutes before the midpoint lemma, longer "
+        "now that its evader probes succeed up to higher k (docs/win-regions.md)",
     "kpdyn regions --layout regular:4 --pursuers 1 --capture-radius 0.05 --accelerations 0.25:1000 --out square.nc "
-    "--plot square.png": "the same trace, about 45 minutes",
+    "--plot square.png": "the same trace, over 26 minutes",
     "kpdyn regions --layout regular:5 --pursuers 2 --capture-radius 0.05 --accelerations 0.25:1000 --out pentagon.nc "
     "--plot pentagon.png": "the pentagon's trace, m = 2: about 25 minutes",
+    "kpdyn regions --layout regular:4 --pursuers 1 --capture-radius 0.05 --accelerations "
+    "0.25,0.5,1,2,5,10,20,50,100,1000 --max-rows 10": "ten rows with the position-velocity grid: over 40 minutes",
+    "kpdyn solve --layout regular:4 --pursuers 1 --capture-radius 0.05 --speed 2 --max-acceleration 0.25 "
+    "--save a025.json": "a position-velocity grid at k = 2: about 7 minutes",
+    "kpdyn solve --layout regular:4 --pursuers 1 --capture-radius 0.05 --speed 1 --max-acceleration 0.5 "
+    "--dynamic-cells 0.025,0.1": "fine position-velocity cells: about 15 minutes",
 }
 EXIT = {  # the exit status a command is shown for, where it is not 0
     VERIFY: 1,  # the README shows how a kinematic strategy fails at a = 10: exit 1, naming the first failure
