@@ -70,7 +70,7 @@ def _free(game, a, cert, s, t, states, eps):
 def _set_distances(across: np.ndarray, limit: float, rows: slice = slice(None)) -> np.ndarray:
     """Set distance (cells) from each closed cell of `rows` to the nearest unsafe cell, by row
     sweeps over `across` (the gap in cells to the nearest unsafe cell of the same row, less one,
-    at least 0); values above `limit` are reported as `limit + 1`."""
+    at least 0); a value above `limit` only says the distance is above `limit`."""
     n = across.shape[0]
     wanted = np.arange(n)[rows]
     out = np.full((len(wanted), across.shape[1]), float(limit) + 1.0)

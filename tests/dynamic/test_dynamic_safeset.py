@@ -119,6 +119,29 @@ def test_the_chord_disc_holds_the_lens():
     assert used > 5  # the chord disc is smaller than both discs for many velocity changes
 
 
+@pytest.mark.parametrize("seed", range(4))
+def test_checker_set_distances_equal_brute_force(seed):
+    """The checker's row-sweep set distances against every pair of closed cells enumerated."""
+    from kpdyn.dynamic.safeset_check import _row_gaps, _set_distances
+
+    rng = np.random.default_rng(300 + seed)
+    unsafe = rng.random((23, 19)) < rng.uniform(0.005, 0.1)
+    unsafe[rng.integers(23), rng.integers(19)] = True
+    across = np.maximum(_row_gaps(unsafe, 1).astype(float) - 1.0, 0.0)
+    limit = 6.5
+    got = _set_distances(across, limit)
+    cells = np.argwhere(unsafe)
+    for i in range(23):
+        for j in range(19):
+            gap = np.maximum(np.abs(cells - (i, j)) - 1, 0)
+            exact = float(np.hypot(gap[:, 0], gap[:, 1]).min())
+            if exact <= limit:
+                assert got[i, j] == pytest.approx(exact, abs=1e-12)
+            else:  # only "beyond the limit" is promised
+                assert got[i, j] > limit
+    assert np.array_equal(_set_distances(across, limit, slice(5, 9)), got[5:9])
+
+
 def test_checker_blocks_hold_the_moved_cell_whatever_the_rounding():
     """A moved cell is held by the 2x2 block at the floor of its shift; within rounding of an
     integer the checker also tries the neighbouring block, so two roundings of one centre
