@@ -113,7 +113,7 @@ NOT_RUN = {  # times on 2 shared cores
     "kpdyn regions --layout regular:4 --pursuers 1 --capture-radius 0.05 --accelerations "
     "0.25,0.5,1,2,5,10,20,50,100,1000 --max-rows 10": "ten rows with the position-velocity grid: over 40 minutes",
     "kpdyn solve --layout regular:4 --pursuers 1 --capture-radius 0.05 --speed 2 --max-acceleration 0.25 "
-    "--save a025.json": "a position-velocity grid at k = 2: about 7 minutes",
+    "--save a025.json": "a position-velocity grid at k = 2: about 18 minutes",
     "kpdyn solve --layout regular:4 --pursuers 1 --capture-radius 0.05 --speed 1 --max-acceleration 0.5 "
     "--dynamic-cells 0.025,0.1": "fine position-velocity cells: about 15 minutes",
 }
