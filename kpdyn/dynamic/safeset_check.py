@@ -16,9 +16,9 @@ import numpy as np
 from scipy import ndimage
 
 from ..game import Game
-from ..kinematic.safeset_check import SafeSetCheck, _row_gaps, hull_distance
+from ..kinematic.safeset_check import SafeSetCheck, hull_distance
 from ..numerics import SAFE_SET_TOL
-from ._check_kernels import clear_unsafe_ends
+from ._check_kernels import clear_unsafe_ends, set_distances
 from .limits import unsupported_motion
 
 __all__ = ["check_dynamic_safe_set"]
@@ -67,53 +67,42 @@ def _free(game, a, cert, s, t, states, eps):
     return ok
 
 
-def _set_distances(across: np.ndarray, limit: float, rows: slice = slice(None)) -> np.ndarray:
-    """Set distance (cells) from each closed cell of `rows` to the nearest unsafe cell, by row
-    sweeps over `across` (the gap in cells to the nearest unsafe cell of the same row, less one,
-    at least 0); a value above `limit` only says the distance is above `limit`."""
-    n = across.shape[0]
-    wanted = np.arange(n)[rows]
-    out = np.full((len(wanted), across.shape[1]), float(limit) + 1.0)
-    for di in range(-int(limit) - 2, int(limit) + 3):
-        gap_rows = max(abs(di) - 1, 0)
-        if gap_rows > limit:
-            continue
-        src = wanted + di
-        keep = (src >= 0) & (src < n)
-        if keep.any():
-            out[keep] = np.minimum(out[keep], np.sqrt(gap_rows * gap_rows + across[src[keep]] ** 2))
-    return out
-
-
 def _end_discs(e, T, a, rho_w):
-    """Three discs, each holding the end of a pass relative to `x + c_w T` for velocity-cell
-    centre change `e` (`(2,)`): `[(centre (2,), radius)]`. `|y| <= a T^2/2 + rho_w T`, and
-    `y - e T/2 = int (T/2 - t) u dt + O(rho_w T)` gives `|y - e T/2| <= a T^2/4 + rho_w T`; the
-    third is the disc on the chord of their lens when it holds both of the lens's tips."""
+    """Three discs, each holding the end of a pass relative to `x + c_w T`, for each velocity-cell
+    centre change `e` (`(K, 2)`): centres `(K, 3, 2)`, radii `(K, 3)` and which are used `(K, 3)`.
+    `|y| <= a T^2/2 + rho_w T`, and `y - e T/2 = int (T/2 - t) u dt + O(rho_w T)` gives
+    `|y - e T/2| <= a T^2/4 + rho_w T`; the third is the disc on the chord of their lens, used
+    where it holds both of the lens's tips."""
+    e = np.atleast_2d(np.asarray(e, float))
     R1, R2 = a * T * T / 2 + rho_w * T, a * T * T / 4 + rho_w * T
-    c = 0.5 * T * np.asarray(e, float)
-    dc = float(math.hypot(c[0], c[1]))
-    discs = [(np.zeros(2), R1), (c, R2)]
-    if abs(R1 - R2) < dc < R1 + R2:
-        u = c / dc
-        along = (R1 * R1 - R2 * R2 + dc * dc) / (2 * dc)  # centre 1 to the chord
-        half = math.sqrt(max(R1 * R1 - along * along, 0.0))
-        if abs(R1 - along) <= half and abs(along - (dc - R2)) <= half:
-            discs.append((along * u, half))
-    return discs
+    c = 0.5 * T * e
+    dc = np.hypot(c[:, 0], c[:, 1])
+    lens = (abs(R1 - R2) < dc) & (dc < R1 + R2)
+    dc_safe = np.where(lens, dc, 1.0)
+    along = (R1 * R1 - R2 * R2 + dc_safe * dc_safe) / (2 * dc_safe)  # centre 1 to the chord
+    half = np.sqrt(np.maximum(R1 * R1 - along * along, 0.0))
+    tips = lens & (np.abs(R1 - along) <= half) & (np.abs(along - (dc_safe - R2)) <= half)
+    centres = np.zeros((len(e), 3, 2))
+    centres[:, 1] = c
+    centres[:, 2] = (along / dc_safe)[:, None] * c
+    radii = np.stack([np.full(len(e), R1), np.full(len(e), R2), half], 1)
+    used = np.stack([np.ones(len(e), bool), np.ones(len(e), bool), tips], 1)
+    return centres, radii, used
 
 
-def _covering_corners(shift) -> list:
-    """Lower-left cells `(2,)` of the 2x2 blocks that hold a cell moved by `shift` (cells): the
-    floor, and where `shift` lies within rounding (1e-9 cells) of an integer also the other
-    block that holds it up to that rounding (absorbed by `eps`), so no rounding of the centre
-    decides the verdict."""
-    options = []
-    for x in shift:
-        n = math.floor(x)
-        near = [n] + ([n - 1] if x - n < 1e-9 else []) + ([n + 1] if n + 1 - x < 1e-9 else [])
-        options.append(near)
-    return [np.array([i, j]) for i in options[0] for j in options[1]]
+def _covering_corners(shift):
+    """Lower-left cells of the 2x2 blocks that hold a cell moved by `shift` (`(D, 2)`, cells):
+    corners `(D, 9, 2)` and which hold it `(D, 9)`. The floor always; where a shift lies within
+    rounding (1e-9 cells) of an integer also the other block that holds it up to that rounding
+    (absorbed by `eps`), so no rounding of the centre decides the verdict."""
+    shift = np.atleast_2d(np.asarray(shift, float))
+    n = np.floor(shift)
+    frac = shift - n
+    options = n[:, :, None] + np.array([0.0, -1.0, 1.0])  # (D, axis, option)
+    holds = np.stack([np.ones_like(frac, bool), frac < 1e-9, 1.0 - frac < 1e-9], -1)
+    corners = np.stack(np.broadcast_arrays(options[:, 0, :, None], options[:, 1, None, :]), -1)
+    held = holds[:, 0, :, None] & holds[:, 1, None, :]
+    return corners.reshape(len(shift), 9, 2).astype(np.int64), held.reshape(len(shift), 9)
 
 
 def _arrival(cert, safe_t, far_t, v, a, T, eps, valid):
@@ -127,25 +116,25 @@ def _arrival(cert, safe_t, far_t, v, a, T, eps, valid):
     cap = (v * T + eps) / hx
     pad = int(math.ceil(2 * (v + hv) * T / hx)) + 4
     cells = np.argwhere(valid)
-    limit = (a * T * T / 2 + rho_w * T + eps) / hx + 2
     out = np.ones(safe_t.shape, bool)
     for p2, q2 in cells:
         board = np.full((nx + 2 * pad, ny + 2 * pad), far_t)
         board[pad:pad + nx, pad:pad + ny] = safe_t[:, :, p2, q2]
         if board.all():
             continue
-        across = np.maximum(_row_gaps(~board, 1).astype(float) - 1.0, 0.0)
-        dist = _set_distances(across, limit)
-        capped = _set_distances(across, cap + 2, slice(pad, pad + nx))[:, pad:pad + ny] > cap
+        dist = set_distances(~board)
+        capped = dist[pad:pad + nx, pad:pad + ny] > cap
         di = np.maximum(np.abs(cells[:, 0] - p2) - 1, 0) * hv
         dj = np.maximum(np.abs(cells[:, 1] - q2) - 1, 0) * hv
-        for p, q in cells[np.sqrt(di * di + dj * dj) <= a * T + eps]:
-            offsets, radii = [], []
-            for centre, radius in _end_discs(wc[p2, q2] - wc[p, q], T, a, rho_w):
-                for corner in _covering_corners((wc[p, q] * T + centre) / hx):
-                    offsets.append(pad + corner)
-                    radii.append((radius + eps) / hx)
-            clear_unsafe_ends(dist, capped, np.array(offsets, np.int64), np.array(radii), out[:, :, p, q])
+        near = cells[np.sqrt(di * di + dj * dj) <= a * T + eps]
+        w = wc[near[:, 0], near[:, 1]]
+        centres, radii, used = _end_discs(wc[p2, q2] - w, T, a, rho_w)
+        corners, held = _covering_corners(((w[:, None, :] * T + centres) / hx).reshape(-1, 2))
+        keep = (held & used.reshape(-1, 1)).reshape(len(near), -1)  # per pair: disc x block
+        limits = np.repeat((radii + eps) / hx, 9, axis=1)[keep]
+        starts = np.concatenate([[0], np.cumsum(keep.sum(1))]).astype(np.int64)
+        offsets = pad + corners.reshape(len(near), -1, 2)[keep]
+        clear_unsafe_ends(dist, capped, starts, offsets, limits, near.astype(np.int64), out)
     return out
 
 

@@ -98,7 +98,8 @@ def test_end_discs_hold_every_end_of_a_pass(seed):
         centres, radii = end_discs(c1 - c0, T, a, rho)
         for centre, radius in zip(centres, radii):
             assert np.linalg.norm(y - centre) <= radius + slack
-        for centre, radius in _end_discs(c1 - c0, T, a, rho):
+        centres, radii, used = _end_discs(c1 - c0, T, a, rho)
+        for centre, radius in zip(centres[0][used[0]], radii[0][used[0]]):
             assert np.linalg.norm(y - centre) <= radius + slack
 
 
@@ -119,27 +120,27 @@ def test_the_chord_disc_holds_the_lens():
     assert used > 5  # the chord disc is smaller than both discs for many velocity changes
 
 
-@pytest.mark.parametrize("seed", range(4))
+@pytest.mark.parametrize("seed", range(8))
 def test_checker_set_distances_equal_brute_force(seed):
-    """The checker's row-sweep set distances against every pair of closed cells enumerated."""
-    from kpdyn.dynamic.safeset_check import _row_gaps, _set_distances
+    """The checker's linear-time set distances (row gaps, then a lower envelope of parabolas per
+    column) equal the minimum over every pair of closed cells enumerated, bit for bit: both
+    are the square root of the same integer."""
+    from kpdyn.dynamic._check_kernels import set_distances
 
     rng = np.random.default_rng(300 + seed)
-    unsafe = rng.random((23, 19)) < rng.uniform(0.005, 0.1)
-    unsafe[rng.integers(23), rng.integers(19)] = True
-    across = np.maximum(_row_gaps(unsafe, 1).astype(float) - 1.0, 0.0)
-    limit = 6.5
-    got = _set_distances(across, limit)
+    nx, ny = rng.integers(1, 30, 2)
+    unsafe = rng.random((nx, ny)) < rng.uniform(0.0, 0.12)
+    if seed % 2:
+        unsafe[rng.integers(nx), rng.integers(ny)] = True
+    got = set_distances(unsafe)
     cells = np.argwhere(unsafe)
-    for i in range(23):
-        for j in range(19):
+    for i in range(nx):
+        for j in range(ny):
+            if len(cells) == 0:
+                assert got[i, j] == np.inf
+                continue
             gap = np.maximum(np.abs(cells - (i, j)) - 1, 0)
-            exact = float(np.hypot(gap[:, 0], gap[:, 1]).min())
-            if exact <= limit:
-                assert got[i, j] == pytest.approx(exact, abs=1e-12)
-            else:  # only "beyond the limit" is promised
-                assert got[i, j] > limit
-    assert np.array_equal(_set_distances(across, limit, slice(5, 9)), got[5:9])
+            assert got[i, j] == float(np.hypot(gap[:, 0], gap[:, 1]).min())
 
 
 def test_checker_blocks_hold_the_moved_cell_whatever_the_rounding():
@@ -149,7 +150,8 @@ def test_checker_blocks_hold_the_moved_cell_whatever_the_rounding():
     from kpdyn.dynamic.safeset_check import _covering_corners
 
     for x in (3.0, 3.0 - 1e-15, 3.0 + 1e-15, -2.0 - 1e-14, 0.5, 7.25):
-        corners = _covering_corners(np.array([x, 0.5]))
+        found, held = _covering_corners(np.array([x, 0.5]))
+        corners = found[0][held[0]]
         for corner in corners:  # the moved cell [x, x + 1] lies in [c, c + 2], up to 1e-9
             assert corner[0] - 1e-9 <= x and x + 1 <= corner[0] + 2 + 1e-9
         assert any(corner[0] == math.floor(x) for corner in corners)
