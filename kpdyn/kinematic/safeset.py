@@ -4,7 +4,7 @@ States are `(s, c)`: the evader resting at anchor `s`, the pursuers in grid cell
 `c = (c_1..c_m)` (`m <= 2`). Every test favours the pursuers (docs/evader-certificates.md):
 
 - a cell *frees* lane `l` only if every point of it is strictly outside the lane's region
-  (`margin(centre) + h / sqrt(2) < -eps`, the margin being 1-Lipschitz);
+  (the square's distance to the hull of two discs exceeds `eps`, `cell_gap.cell_hull_gap`);
 - a cell *captures* at `s` if some point of it is within `r + eps` of `p_s`;
 - during a pass of time `T` a pursuer may end in any cell at set distance `<= v_p T + eps` from
   its cell (computed exactly by dilating the unsafe cells by one cell, then a Euclidean
@@ -32,7 +32,8 @@ from ..game import Game
 from ..numerics import SAFE_SET_TOL
 from ..validation import count, require_game
 from .grid import CellGrid, cell_grid
-from .regions import lane_set, paired_margins
+from .cell_gap import cell_hull_gap
+from .regions import lane_set
 
 __all__ = ["SafeSetCertificate", "SafeSetResult", "safe_set", "estimate_bytes", "MAX_GRID_PURSUERS",
            "sweep_to_fixed_point", "no_fixed_point"]
@@ -119,8 +120,9 @@ def _check_inputs(game, h, max_iterations, memory_limit):
 
 
 def _free_cells(grid: CellGrid, centres: np.ndarray, lanes, l: int, eps: float) -> np.ndarray:
-    """Cells all of whose points lie strictly outside the region of lane `l` (margin test on the
-    disc about the centre); only cells near the region's bounding box are evaluated."""
+    """Cells all of whose points lie strictly outside the region of lane `l` (the exact gap from
+    the square to the hull of two discs exceeds `eps`); only cells near the region's bounding box
+    are evaluated."""
     free = np.ones(grid.shape, bool)
     r = float(np.broadcast_to(lanes.radius(), len(lanes))[l])
     reach = r + lanes.speed_ratio * lanes.lengths[l]
@@ -132,7 +134,8 @@ def _free_cells(grid: CellGrid, centres: np.ndarray, lanes, l: int, eps: float) 
     i1, j1 = np.clip(np.ceil((hi - grid.origin) / grid.h).astype(int), 0, size)
     if i0 >= i1 or j0 >= j1:
         return free
-    free[i0:i1, j0:j1] = paired_margins(lanes, [l], centres[i0:i1, j0:j1, None, :])[..., 0] + grid.half_diagonal < -eps
+    free[i0:i1, j0:j1] = cell_hull_gap(centres[i0:i1, j0:j1], 0.5 * grid.h, lanes.starts[l], r, lanes.ends[l],
+                                       reach) > eps * (1.0 + 1e-3)  # a hair above the checker's eps
     return free
 
 

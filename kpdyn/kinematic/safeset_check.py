@@ -10,8 +10,8 @@ strategy in the game checked, with every test favouring the pursuers:
 3. a safe state whose action is to wait (only if the evader may wait): every state sharing a
    point with it (each pursuer to a cell sharing a point with its own) is safe.
 
-Nothing here comes from the solver: the region distance is the exact distance to the hull of two
-discs (discs plus the tangent trapezoid), capture uses a clamp, reach uses exact integer set
+Nothing here comes from the solver: the region distance is the exact distance from the cell to
+the hull of two discs (discs plus the tangent trapezoid, polygon against polygon), capture uses a clamp, reach uses exact integer set
 distances between cells and a row-by-row sweep, and closure a neighbourhood minimum; there is no
 fixed point and no connectivity labelling.
 """
@@ -27,7 +27,7 @@ from scipy import ndimage
 from ..game import Game
 from ..numerics import SAFE_SET_TOL
 
-__all__ = ["SafeSetCheck", "check_safe_set", "hull_distance", "reach_erosion"]
+__all__ = ["SafeSetCheck", "cell_hull_distance", "check_safe_set", "hull_distance", "reach_erosion"]
 
 
 @dataclass(frozen=True)
@@ -74,6 +74,48 @@ def _polygon_distance(q, poly) -> np.ndarray:
         lam = np.clip((rel @ edge) / length2, 0.0, 1.0) if length2 > 0 else np.zeros(q.shape[:-1])
         best = np.minimum(best, np.linalg.norm(rel - lam[..., None] * edge, axis=-1))
     return np.where(inside, 0.0, best)
+
+
+def _box_distance(q, centres, half: float) -> np.ndarray:
+    """Distance from points `q (..., 2)` to the closed squares of half side `half` about `centres`."""
+    gap = np.maximum(np.abs(np.asarray(q, float) - centres) - half, 0.0)
+    return np.hypot(gap[..., 0], gap[..., 1])
+
+
+def _edges_cross(p0, p1, q0, q1) -> np.ndarray:
+    """Whether segments `p0 p1` and `q0 q1` (broadcast `(..., 2)`) cross at a point inside both
+    (touching or collinear pairs are left to the vertex distances, which are 0 there)."""
+    def side(o, u, w):
+        return (u[..., 0] - o[..., 0]) * (w[..., 1] - o[..., 1]) - (u[..., 1] - o[..., 1]) * (w[..., 0] - o[..., 0])
+    return (side(p0, p1, q0) * side(p0, p1, q1) < 0) & (side(q0, q1, p0) * side(q0, q1, p1) < 0)
+
+
+def cell_hull_distance(centres, half: float, a, ra: float, b, rb: float) -> np.ndarray:
+    """Exact distance from the closed squares of half side `half` about `centres (..., 2)` to
+    `conv(Disc(a, ra) U Disc(b, rb))`: the least of the distances to the two discs (a clamp) and
+    to the tangent quadrilateral, two convex polygons, whose distance is 0 if some edges cross
+    and else the least vertex-to-polygon distance either way."""
+    c = np.asarray(centres, float)
+    a, b = np.asarray(a, float), np.asarray(b, float)
+    best = np.minimum(np.maximum(_box_distance(a, c, half) - ra, 0.0), np.maximum(_box_distance(b, c, half) - rb, 0.0))
+    d = float(np.linalg.norm(b - a))
+    if d + min(ra, rb) <= max(ra, rb):  # one disc holds the other
+        return best
+    e = (b - a) / d
+    n = np.array([-e[1], e[0]])
+    s = (rb - ra) / d
+    cs = math.sqrt(max(0.0, 1.0 - s * s))
+    quad = np.array([a + ra * (-s * e - cs * n), b + rb * (-s * e - cs * n),
+                     b + rb * (-s * e + cs * n), a + ra * (-s * e + cs * n)])
+    square = c[..., None, :] + half * np.array([[-1.0, -1.0], [1.0, -1.0], [1.0, 1.0], [-1.0, 1.0]])
+    quad_gap = _polygon_distance(square, quad).min(axis=-1)
+    for vertex in quad:
+        quad_gap = np.minimum(quad_gap, _box_distance(vertex, c, half))
+    for i in range(4):
+        p0, p1 = square[..., i, :], square[..., (i + 1) % 4, :]
+        for j in range(4):
+            quad_gap = np.where(_edges_cross(p0, p1, quad[j], quad[(j + 1) % 4]), 0.0, quad_gap)
+    return np.minimum(best, quad_gap)
 
 
 def _row_gaps(unsafe: np.ndarray, axis: int) -> np.ndarray:
@@ -145,7 +187,6 @@ def check_safe_set(game: Game, certificate, *, tol: float = SAFE_SET_TOL, max_re
     x = grid.origin[0] + h * (np.arange(grid.shape[0]) + 0.5)
     y = grid.origin[1] + h * (np.arange(grid.shape[1]) + 0.5)
     centres = np.stack(np.meshgrid(x, y, indexing="ij"), axis=-1)
-    half_diagonal = h * math.sqrt(0.5)
     k, r = game.speed_ratio, game.capture_radius
     safe, action = cert.safe, cert.action
     allowed = set(range(n))
@@ -181,7 +222,7 @@ def check_safe_set(game: Game, certificate, *, tol: float = SAFE_SET_TOL, max_re
             if not moving.any():
                 continue
             length = float(np.hypot(*(p[t] - p[s])))
-            clear = hull_distance(centres, p[s], r, p[t], r + k * length) > half_diagonal + eps
+            clear = cell_hull_distance(centres, 0.5 * h, p[s], r, p[t], r + k * length) > eps
             if (moving & ~_lift(clear, m, np.logical_and)).any():
                 idx = np.argwhere(moving & ~_lift(clear, m, np.logical_and))[0]
                 report(f"anchor {s}: state {idx.tolist()} passes to {t} but a pursuer cell meets the lane's region")

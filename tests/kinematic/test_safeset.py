@@ -14,7 +14,8 @@ from kpdyn.errors import InvalidInputError
 from kpdyn.kinematic.grid import cell_grid
 from kpdyn.kinematic.regions import lane_margin
 from kpdyn.kinematic.safeset import _reach_safe, safe_set
-from kpdyn.kinematic.safeset_check import check_safe_set, hull_distance, reach_erosion
+from kpdyn.kinematic.cell_gap import cell_hull_gap
+from kpdyn.kinematic.safeset_check import cell_hull_distance, check_safe_set, hull_distance, reach_erosion
 
 coord = st.floats(-2, 2)
 
@@ -28,6 +29,46 @@ def test_hull_distance_matches_interpolated_discs(ax, ay, bx, by, ra, rb, qx, qy
                                                                                             + lam[:, 0] * rb))])
     lipschitz = np.linalg.norm(b - a) + abs(rb - ra)
     assert abs(float(hull_distance(q, a, ra, b, rb)) - sampled) <= lipschitz / 20000 + 1e-12
+
+
+def _sampled_cell_distance(c, half, a, ra, b, rb, k=41):
+    """Brute force: the least hull distance over a k x k lattice on each square, and its
+    Lipschitz slack (the lattice's half spacing diagonal): the true distance is in
+    `[sampled - slack, sampled]`."""
+    u = np.linspace(-half, half, k)
+    pts = c[:, None, None, :] + np.stack(np.meshgrid(u, u, indexing="ij"), -1)[None]
+    return hull_distance(pts, a, ra, b, rb).reshape(len(c), -1).min(1), half / (k - 1) * math.sqrt(2)
+
+
+@pytest.mark.parametrize("seed", range(12))
+def test_cell_hull_distance_and_gap_against_sampled_squares(seed):
+    """The checker's exact square-to-hull distance lies in the sampled bracket; the solver's
+    separating-direction gap (written apart) never exceeds it and equals it where they are apart."""
+    rng = np.random.default_rng(400 + seed)
+    for _ in range(25):
+        a, b = rng.uniform(-1, 1, 2), rng.uniform(-1, 1, 2)
+        ra = 0.0 if rng.random() < 0.4 else rng.uniform(0, 0.3)
+        rb = rng.uniform(0, 0.8) if rng.random() < 0.8 else ra + rng.uniform(0, 0.1)
+        if rng.random() < 0.15:
+            b = a + rng.uniform(-0.05, 0.05, 2)  # nearly nested discs
+        half = rng.uniform(0.01, 0.3)
+        c = rng.uniform(-2, 2, (40, 2))
+        exact = cell_hull_distance(c, half, a, ra, b, rb)
+        gap = cell_hull_gap(c, half, a, ra, b, rb)
+        sampled, slack = _sampled_cell_distance(c, half, a, ra, b, rb)
+        assert (exact <= sampled + 1e-12).all() and (exact >= sampled - slack - 1e-12).all()
+        assert (gap <= exact + 1e-12).all()
+        apart = exact > 1e-12
+        assert np.allclose(gap[apart], exact[apart], rtol=0, atol=1e-12)
+
+
+def test_cell_hull_distance_sees_crossing_edges():
+    """A thin tangent quadrilateral crossing a square with no vertex of either inside the other
+    (a plus sign): the polygons meet, so the distance is 0 though every vertex distance is not."""
+    a, b = np.array([-1.0, 0.0]), np.array([1.0, 0.0])
+    assert cell_hull_distance(np.array([[0.0, 0.0]]), 0.2, a, 0.01, b, 0.01)[0] == 0.0
+    assert cell_hull_gap(np.array([[0.0, 0.0]]), 0.2, a, 0.01, b, 0.01)[0] <= 0.0
+    assert cell_hull_distance(np.array([[0.0, 0.5]]), 0.2, a, 0.01, b, 0.01)[0] == pytest.approx(0.29)
 
 
 def _set_distance(i, j, i2, j2):
@@ -81,9 +122,11 @@ def _naive_safe_set(game, h):
     p, n, eps = game.layout.anchors, game.layout.n, 1e-9 * game.layout.scale
     lanes = game.layout.lanes
     free = {}
-    for lane in lanes:
-        mg = lane_margin(game, lane, centres)
-        free[lane.source, lane.target] = {c for c in cells if mg[c] + grid.half_diagonal < -eps}
+    for lane in lanes:  # the checker's exact square-to-hull distance (the solver uses duality)
+        p_s, p_t = p[lane.source], p[lane.target]
+        gap = cell_hull_distance(centres, 0.5 * h, p_s, game.capture_radius, p_t,
+                                 game.capture_radius + game.speed_ratio * lane.length)
+        free[lane.source, lane.target] = {c for c in cells if gap[c] > eps}
     dist = {s: grid.distance_to_point(p[s]) for s in range(n)}
     capture = {s: {x for x in states if any(dist[s][c] <= game.capture_radius + eps for c in x)} for s in range(n)}
 
