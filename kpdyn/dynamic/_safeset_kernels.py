@@ -10,17 +10,20 @@ __all__ = ["free_states"]
 
 
 @njit(cache=True)
-def free_states(cx, cy, wx, wy, valid, kin_free, sx, sy, bx, by, T, r, rho_x, rho_w, a, v, ve, samples, eps, out):
+def free_states(cx, cy, wx, wy, valid, kin_free, sx, sy, bx, by, T, r, half_x, half_w, a, v, ve, samples, eps, out):
     """Fill `out[i, j, p, q]` (bool) for one lane from `(sx, sy)` with ball velocity `(bx, by)`.
 
     A cell is free if at each of `samples + 1` times `tau` in `[0, T]`, `g(tau) > lip * delta / 2 + eps`,
-    `g = max(|b - c - w tau| - rho_x - rho_w tau - a tau^2/2, |b - c| - rho_x - v tau) - r`,
-    with `lip = ve + max(|w| + rho_w + a T, v)` a Lipschitz bound of `g` and `delta = T / samples`.
-    Cells in `kin_free` (the speed cap alone keeps them off the ball) are free for every velocity.
+    `g = max(box(b - c - w tau, hx/2 + tau hv/2) - a tau^2/2, box(b - c, hx/2) - v tau) - r`, where
+    `box(d, s)` is the distance from `d` to the square of half side `s` about 0 (the position cell
+    plus `tau` times the velocity cell is that square about `c + w tau`), with `lip = ve +
+    max(|w| + rho_w + a T, v)` a Lipschitz bound of `g` and `delta = T / samples`. Cells in
+    `kin_free` (the speed cap alone keeps them off the ball) are free for every velocity.
     """
     nx, ny = cx.shape
     nv = wx.shape[0]
     delta = T / samples
+    rho_w = half_w * math.sqrt(2.0)
     for i in range(nx):
         for j in range(ny):
             if kin_free[i, j]:
@@ -43,10 +46,13 @@ def free_states(cx, cy, wx, wy, valid, kin_free, sx, sy, bx, by, T, r, rho_x, rh
                         tau = k * delta
                         ex = sx + bx * tau - x0
                         ey = sy + by * tau - y0
-                        g2 = math.sqrt(ex * ex + ey * ey) - rho_x - v * tau - r
-                        dx = ex - w0 * tau
-                        dy = ey - w1 * tau
-                        g1 = math.sqrt(dx * dx + dy * dy) - rho_x - rho_w * tau - 0.5 * a * tau * tau - r
+                        gx = max(abs(ex) - half_x, 0.0)
+                        gy = max(abs(ey) - half_x, 0.0)
+                        g2 = math.sqrt(gx * gx + gy * gy) - v * tau - r
+                        half = half_x + half_w * tau
+                        gx = max(abs(ex - w0 * tau) - half, 0.0)
+                        gy = max(abs(ey - w1 * tau) - half, 0.0)
+                        g1 = math.sqrt(gx * gx + gy * gy) - 0.5 * a * tau * tau - r
                         if max(g1, g2) <= need:
                             free = False
                             break

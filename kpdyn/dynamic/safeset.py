@@ -8,9 +8,11 @@ position outside every cell. The position cells cover the anchors' bounding box 
 pursuer (docs/evader-certificates.md, "the dynamic grid"):
 
 - reach in time `tau` from `(x, w)`: `Disc(x + w tau, a tau^2/2)` intersected with `Disc(x, v tau)`;
-- a cell frees lane `l` if `max(|b - c - c_w tau| - rho_x - rho_w tau - a tau^2/2,
-  |b - c| - rho_x - v tau) > r` at every `tau` in `[0, T]`: checked on `samples + 1` times with
-  the Lipschitz margin `(v_e + max(|c_w| + rho_w + a T, v)) delta / 2`;
+- a cell frees lane `l` if `max(box(b - c - c_w tau, hx/2 + tau hv/2) - a tau^2/2,
+  box(b - c, hx/2) - v tau) > r` at every `tau` in `[0, T]` (`box(d, s)`: the distance from `d`
+  to the square of half side `s` about 0; the position cell plus `tau` times the velocity cell
+  is that square about `c + c_w tau`): checked on `samples + 1` times with the Lipschitz margin
+  `(v_e + max(|c_w| + rho_w + a T, v)) delta / 2`;
 - arrival after a pass of time `T`: velocity within `a T` of the cell (set distance), position
   within `a T^2/2 + rho_w T` of the cell moved by `c_w T` (the 2x2 block of cells holding it)
   and within `v T` of the cell, or far;
@@ -30,7 +32,8 @@ from scipy import ndimage
 from ..errors import InvalidInputError
 from ..game import Game
 from ..kinematic.grid import CellGrid
-from ..kinematic.regions import lane_set, paired_margins
+from ..kinematic.cell_gap import cell_hull_gap
+from ..kinematic.regions import lane_set
 from ..kinematic.safeset import SafeSetResult, no_fixed_point, sweep_to_fixed_point
 from ..numerics import SAFE_SET_TOL
 from ..validation import count, positive, require_game, require_limits
@@ -115,16 +118,17 @@ def _free_masks(game: Game, limits: Limits, positions, velocities, valid, sample
     lanes = lane_set(game)
     centres = positions.centres()
     wc = velocities.centres()
-    rho_x, rho_w = positions.half_diagonal, velocities.half_diagonal
     v, ve, a, r = game.pursuer_speed, game.evader_speed, limits.max_acceleration, game.capture_radius
     out = np.ones((len(lanes),) + positions.shape + velocities.shape, bool)
     for l in range(len(lanes)):
-        # the speed cap alone frees the cells outside the kinematic region grown by rho_x
-        kin_free = paired_margins(lanes, [l], centres[:, :, None, :])[..., 0] + rho_x < -eps
         T = lanes.lengths[l] / ve
+        # the speed cap alone frees the cells apart from the kinematic region (hull of two discs)
+        kin_free = cell_hull_gap(centres, 0.5 * positions.h, lanes.starts[l], r, lanes.ends[l],
+                                 r + v * T) > eps * (1.0 + 1e-3)  # a hair above the checker's eps
         free_states(centres[..., 0], centres[..., 1], wc[..., 0], wc[..., 1], valid, kin_free,
                     float(lanes.starts[l][0]), float(lanes.starts[l][1]), float(lanes.directions[l][0] * ve),
-                    float(lanes.directions[l][1] * ve), T, r, rho_x, rho_w, a, v, ve, int(samples), eps, out[l])
+                    float(lanes.directions[l][1] * ve), T, r, 0.5 * positions.h, 0.5 * velocities.h, a, v, ve,
+                    int(samples), eps, out[l])
     return out
 
 

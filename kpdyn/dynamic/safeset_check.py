@@ -2,7 +2,8 @@
 
 Like the kinematic checker it verifies an inductive invariant, with its own formulas: the grid
 covers the anchors' box grown by `r + v T_max` (so the far state blocks and captures nothing);
-no safe state captures; a pass action is free at every time sample with the Lipschitz margin and
+no safe state captures; a pass action is free at every time sample with the Lipschitz margin (the
+ball's distance to the cell's two reach sets, squares grown by discs) and
 lands only in safe states (velocity within `a T`, position within the drifted 2x2 block grown by
 `a T^2/2 + rho_w T` or within `v T`, or far); a waiting state has only safe neighbours (the far
 state next to every border cell).
@@ -16,7 +17,7 @@ import numpy as np
 from scipy import ndimage
 
 from ..game import Game
-from ..kinematic.safeset_check import SafeSetCheck, hull_distance
+from ..kinematic.safeset_check import SafeSetCheck, _box_distance, cell_hull_distance
 from ..numerics import SAFE_SET_TOL
 from ._check_kernels import clear_unsafe_ends, set_distances
 from .limits import unsupported_motion
@@ -45,11 +46,11 @@ def _free(game, a, cert, s, t, states, eps):
     L = float(np.linalg.norm(p[t] - p[s]))
     T = L / ve
     ball_v = (p[t] - p[s]) / L * ve
-    rho_x = cert.positions.h / math.sqrt(2.0)
+    half_x, half_w = cert.positions.h / 2, cert.velocities.h / 2
     rho_w = cert.velocities.h / math.sqrt(2.0)
     xc, wc = _centres(cert.positions), _centres(cert.velocities)
     # the speed cap alone: the cell misses the kinematic region (hull of two discs) at every time
-    ok = hull_distance(xc[states[:, 0], states[:, 1]], p[s], r, p[t], r + v * T) > rho_x + eps
+    ok = cell_hull_distance(xc[states[:, 0], states[:, 1]], half_x, p[s], r, p[t], r + v * T) > eps
     rest = np.flatnonzero(~ok)
     taus = np.linspace(0.0, T, cert.samples + 1)
     for chunk in range(0, len(rest), 20000):
@@ -59,10 +60,12 @@ def _free(game, a, cert, s, t, states, eps):
         w = wc[idx[:, 2], idx[:, 3]]
         lip = ve + np.maximum(np.hypot(w[:, 0], w[:, 1]) + rho_w + a * T, v)
         need = lip * (T / cert.samples) / 2 + eps
-        rel = p[s][None, None, :] + taus[None, :, None] * ball_v[None, None, :] - c[:, None, :]
-        capped = np.hypot(rel[..., 0], rel[..., 1]) - rho_x - v * taus[None, :] - r
-        moved = rel - taus[None, :, None] * w[:, None, :]
-        drift = np.hypot(moved[..., 0], moved[..., 1]) - rho_x - rho_w * taus[None, :] - 0.5 * a * taus[None, :] ** 2 - r
+        ball = p[s][None, None, :] + taus[None, :, None] * ball_v[None, None, :]
+        # reach sets: the position cell grown by v tau; the position cell plus tau times the
+        # velocity cell (a square of half side half_x + tau half_w) grown by a tau^2 / 2
+        capped = _box_distance(ball, c[:, None, :], half_x) - v * taus[None, :] - r
+        moved = c[:, None, :] + taus[None, :, None] * w[:, None, :]
+        drift = _box_distance(ball, moved, half_x + half_w * taus[None, :, None]) - 0.5 * a * taus[None, :] ** 2 - r
         ok[sel] = (np.maximum(capped, drift) > need[:, None]).all(axis=1)
     return ok
 

@@ -77,7 +77,8 @@ def _polygon_distance(q, poly) -> np.ndarray:
 
 
 def _box_distance(q, centres, half: float) -> np.ndarray:
-    """Distance from points `q (..., 2)` to the closed squares of half side `half` about `centres`."""
+    """Distance from points `q (..., 2)` to the closed squares of half side `half` about `centres`
+    (all broadcast)."""
     gap = np.maximum(np.abs(np.asarray(q, float) - centres) - half, 0.0)
     return np.hypot(gap[..., 0], gap[..., 1])
 

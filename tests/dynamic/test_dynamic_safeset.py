@@ -50,6 +50,64 @@ def test_reach_over_approximation_holds_along_admissible_paths(seed):
     assert (np.linalg.norm(ws - w0, axis=1) <= a * tau + slack).all()
 
 
+def _thrust_paths(x, w, a, v, T, directions, dt=2e-3):
+    """Admissible paths `(D, steps, 2)`: constant thrust `a` along each of `directions` (the
+    extreme points of the reach disc), with the speed clipped to `v` (a change of at most
+    `a dt` per step up to O(dt^2))."""
+    u = a * np.stack([np.cos(directions), np.sin(directions)], -1)
+    x = np.broadcast_to(x, u.shape).copy()
+    w = np.broadcast_to(w, u.shape).copy()
+    xs = [x.copy()]
+    for _ in range(int(round(T / dt))):
+        w_next = w + u * dt
+        speed = np.linalg.norm(w_next, axis=1, keepdims=True)
+        w_next = np.where(speed > v, w_next * v / np.maximum(speed, 1e-12), w_next)
+        x = x + 0.5 * (w + w_next) * dt
+        w = w_next
+        xs.append(x.copy())
+    return np.stack(xs, 1)
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_free_states_never_meet_the_ball(seed):
+    """States the solver's free kernel frees for a lane, next to a state it does not: the
+    checker (written apart) frees them too, and no constant-thrust path from points of the cells
+    comes within `r` of the ball during the pass (this catches a kernel run for a pursuer 10 %
+    slower and weaker; errors below the cells' size, 0.12, it cannot see)."""
+    from kpdyn.dynamic.safeset import _free_masks, dynamic_grids
+    from kpdyn.dynamic.safeset_check import _free
+    from kpdyn.kinematic.regions import lane_set
+
+    rng = np.random.default_rng(500 + seed)
+    k, a, r = rng.uniform(0.5, 1.0), rng.uniform(0.3, 2.0), 0.05
+    game = kpdyn.Game(SQUARE, 1, k, capture_radius=r)
+    hx, hv, dt = 0.12, 0.2, 2e-3
+    positions, velocities, valid = dynamic_grids(game, hx, hv)
+    eps = 1e-9 * game.layout.scale
+    free = _free_masks(game, Limits(a), positions, velocities, valid, 64, eps)
+    lanes = lane_set(game)
+    cert = type("C", (), {"positions": positions, "velocities": velocities, "samples": 64})
+    xc, wc = positions.centres(), velocities.centres()
+    directions = np.linspace(0, 2 * np.pi, 48, endpoint=False)
+    checked = 0
+    for l in rng.choice(len(lanes), 3, replace=False):
+        T = lanes.lengths[l]
+        edge = free[l] & ~ndimage.minimum_filter(free[l], size=(3, 3, 1, 1), mode="nearest") & valid[None, None]
+        states = np.argwhere(edge)
+        assert _free(game, a, cert, int(lanes.sources[l]), int(lanes.targets[l]), states, eps).all()
+        taus = dt * np.arange(int(round(T / dt)) + 1)
+        ball = lanes.starts[l] + lanes.directions[l] * taus[:, None]
+        for i, j, p, q in states[rng.choice(len(states), min(60, len(states)), replace=False)]:
+            x0 = xc[i, j] + rng.uniform(-hx / 2, hx / 2, 2)
+            w0 = wc[p, q] + rng.uniform(-hv / 2, hv / 2, 2)
+            while np.linalg.norm(w0) > k:  # a velocity of the cell inside the speed disc
+                w0 = wc[p, q] + rng.uniform(-hv / 2, hv / 2, 2)
+            xs = _thrust_paths(x0, w0, a, k, T, directions, dt)
+            assert np.linalg.norm(xs - ball[None], axis=2).min() > r - 1e-6
+            checked += 1
+    assert checked > 100
+
+
 def test_full_acceleration_from_rest_reaches_the_boundary():
     # closed form: constant |u| = a from rest covers exactly a tau^2 / 2 (the bound is tight)
     a, tau = 0.7, 1.3
