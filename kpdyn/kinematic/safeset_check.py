@@ -45,17 +45,25 @@ def hull_distance(points, a, ra: float, b, rb: float) -> np.ndarray:
     a, b = np.asarray(a, float), np.asarray(b, float)
     da = np.maximum(np.linalg.norm(q - a, axis=-1) - ra, 0.0)
     db = np.maximum(np.linalg.norm(q - b, axis=-1) - rb, 0.0)
-    d = float(np.linalg.norm(b - a))
-    if d + min(ra, rb) <= max(ra, rb):  # one disc holds the other
+    quad = _tangent_quad(a, ra, b, rb)
+    if quad is None:
         return da if ra >= rb else db
+    return np.minimum(np.minimum(da, db), _polygon_distance(q, quad))
+
+
+def _tangent_quad(a, ra: float, b, rb: float):
+    """The quadrilateral between the outer tangents of two discs, counter-clockwise (a-side
+    lower, b-side lower, b-side upper, a-side upper tangent points); None if one disc holds the
+    other (the hull is that disc)."""
+    d = float(np.linalg.norm(b - a))
+    if d + min(ra, rb) <= max(ra, rb):
+        return None
     e = (b - a) / d
     n = np.array([-e[1], e[0]])
     s = (rb - ra) / d
     c = math.sqrt(max(0.0, 1.0 - s * s))
-    # tangent points, counter-clockwise: a-side lower, b-side lower, b-side upper, a-side upper
-    quad = np.array([a + ra * (-s * e - c * n), b + rb * (-s * e - c * n),
+    return np.array([a + ra * (-s * e - c * n), b + rb * (-s * e - c * n),
                      b + rb * (-s * e + c * n), a + ra * (-s * e + c * n)])
-    return np.minimum(np.minimum(da, db), _polygon_distance(q, quad))
 
 
 def _polygon_distance(q, poly) -> np.ndarray:
@@ -99,15 +107,9 @@ def cell_hull_distance(centres, half: float, a, ra: float, b, rb: float) -> np.n
     c = np.asarray(centres, float)
     a, b = np.asarray(a, float), np.asarray(b, float)
     best = np.minimum(np.maximum(_box_distance(a, c, half) - ra, 0.0), np.maximum(_box_distance(b, c, half) - rb, 0.0))
-    d = float(np.linalg.norm(b - a))
-    if d + min(ra, rb) <= max(ra, rb):  # one disc holds the other
+    quad = _tangent_quad(a, ra, b, rb)
+    if quad is None:  # one disc holds the other
         return best
-    e = (b - a) / d
-    n = np.array([-e[1], e[0]])
-    s = (rb - ra) / d
-    cs = math.sqrt(max(0.0, 1.0 - s * s))
-    quad = np.array([a + ra * (-s * e - cs * n), b + rb * (-s * e - cs * n),
-                     b + rb * (-s * e + cs * n), a + ra * (-s * e + cs * n)])
     square = c[..., None, :] + half * np.array([[-1.0, -1.0], [1.0, -1.0], [1.0, 1.0], [-1.0, 1.0]])
     quad_gap = _polygon_distance(square, quad).min(axis=-1)
     for vertex in quad:
