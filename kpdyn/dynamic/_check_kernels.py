@@ -2,10 +2,12 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numba import njit
 
-__all__ = ["clear_unsafe_ends", "set_distances"]
+__all__ = ["clear_unsafe_ends", "sampled_free", "set_distances"]
 
 
 @njit(cache=True)
@@ -103,3 +105,29 @@ def clear_unsafe_ends(dist, capped, starts, offsets, limits, pairs, out):
                         break
                 if not safe:
                     out[i, j, p, q] = False
+
+
+@njit(cache=True)
+def sampled_free(c, w, ball0, ball_v, T, samples, half_x, half_w, a, v, ve, r, eps):
+    """For states with position-cell centres `c (K, 2)` and velocity-cell centres `w (K, 2)`:
+    whether at every time `tau = i T / samples` the ball `ball0 + tau ball_v` is farther than
+    `r + lip T / (2 samples) + eps` from both reach sets, the position square (half side
+    `half_x`) grown by `v tau`, and the square of half side `half_x + tau half_w` about `c + w tau`
+    grown by `a tau^2 / 2`; `lip = ve + max(|w| + sqrt(2) half_w + a T, v)`."""
+    out = np.ones(c.shape[0], np.bool_)
+    delta = T / samples
+    for k in range(c.shape[0]):
+        lip = ve + max(math.hypot(w[k, 0], w[k, 1]) + math.sqrt(2.0) * half_w + a * T, v)
+        need = r + 0.5 * lip * delta + eps
+        for i in range(samples + 1):
+            tau = i * delta
+            bx = ball0[0] + tau * ball_v[0] - c[k, 0]
+            by = ball0[1] + tau * ball_v[1] - c[k, 1]
+            capped = math.hypot(max(abs(bx) - half_x, 0.0), max(abs(by) - half_x, 0.0)) - v * tau
+            side = half_x + tau * half_w
+            mx, my = bx - tau * w[k, 0], by - tau * w[k, 1]
+            drift = math.hypot(max(abs(mx) - side, 0.0), max(abs(my) - side, 0.0)) - 0.5 * a * tau * tau
+            if max(capped, drift) <= need:
+                out[k] = False
+                break
+    return out

@@ -17,9 +17,9 @@ import numpy as np
 from scipy import ndimage
 
 from ..game import Game
-from ..kinematic.safeset_check import SafeSetCheck, _box_distance, cell_hull_distance
+from ..kinematic.safeset_check import SafeSetCheck, cell_hull_distance
 from ..numerics import SAFE_SET_TOL
-from ._check_kernels import clear_unsafe_ends, set_distances
+from ._check_kernels import clear_unsafe_ends, sampled_free, set_distances
 from .limits import unsupported_motion
 
 __all__ = ["check_dynamic_safe_set"]
@@ -47,26 +47,13 @@ def _free(game, a, cert, s, t, states, eps):
     T = L / ve
     ball_v = (p[t] - p[s]) / L * ve
     half_x, half_w = cert.positions.h / 2, cert.velocities.h / 2
-    rho_w = cert.velocities.h / math.sqrt(2.0)
     xc, wc = _centres(cert.positions), _centres(cert.velocities)
     # the speed cap alone: the cell misses the kinematic region (hull of two discs) at every time
-    ok = cell_hull_distance(xc[states[:, 0], states[:, 1]], half_x, p[s], r, p[t], r + v * T) > eps
+    ok = (cell_hull_distance(xc, half_x, p[s], r, p[t], r + v * T) > eps)[states[:, 0], states[:, 1]]
     rest = np.flatnonzero(~ok)
-    taus = np.linspace(0.0, T, cert.samples + 1)
-    for chunk in range(0, len(rest), 20000):
-        sel = rest[chunk:chunk + 20000]
-        idx = states[sel]
-        c = xc[idx[:, 0], idx[:, 1]]
-        w = wc[idx[:, 2], idx[:, 3]]
-        lip = ve + np.maximum(np.hypot(w[:, 0], w[:, 1]) + rho_w + a * T, v)
-        need = lip * (T / cert.samples) / 2 + eps
-        ball = p[s][None, None, :] + taus[None, :, None] * ball_v[None, None, :]
-        # reach sets: the position cell grown by v tau; the position cell plus tau times the
-        # velocity cell (a square of half side half_x + tau half_w) grown by a tau^2 / 2
-        capped = _box_distance(ball, c[:, None, :], half_x) - v * taus[None, :] - r
-        moved = c[:, None, :] + taus[None, :, None] * w[:, None, :]
-        drift = _box_distance(ball, moved, half_x + half_w * taus[None, :, None]) - 0.5 * a * taus[None, :] ** 2 - r
-        ok[sel] = (np.maximum(capped, drift) > need[:, None]).all(axis=1)
+    idx = states[rest]
+    ok[rest] = sampled_free(xc[idx[:, 0], idx[:, 1]], wc[idx[:, 2], idx[:, 3]], p[s].astype(float), ball_v, T,
+                            int(cert.samples), half_x, half_w, a, v, ve, r, eps)
     return ok
 
 

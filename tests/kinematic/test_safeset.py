@@ -309,3 +309,14 @@ def test_grid_alone_reaches_cos_pi_over_n_at_fine_cells(n, h):
     low, cert, _ = grid_speed_bound(kpdyn.regular_polygon(n), 1, low=0.0, high=1.0, tol=1e-3, h=h)
     assert cert is not None and k_star - 0.005 <= low <= k_star
     assert check_safe_set(kpdyn.Game(kpdyn.regular_polygon(n), 1, low), cert).ok
+
+
+@pytest.mark.slow
+def test_two_pursuer_pentagon_grid_alone_certifies_0_28_at_h_0_035():
+    """Issue target: the grid certificate alone (r = 0, h = 0.035) proves the evader's win
+    against two pursuers on the pentagon at k = 0.28, below the angular bound 0.3090, and the
+    checker accepts it; with the circumscribed-disc free test the grid stopped at 0.2773."""
+    game = kpdyn.Game(kpdyn.regular_polygon(5), 2, 0.28)
+    result = safe_set(game, h=0.035)
+    assert result.success
+    assert check_safe_set(game, result.certificate).ok
