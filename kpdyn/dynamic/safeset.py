@@ -247,8 +247,10 @@ def dynamic_safe_set(game: Game, limits: Limits, *, hx: float = 0.05, hv: float 
             shift = np.floor((wc[None, :, :, None, None, :] * T[l] + centre) / hx).astype(int)
             grid_ok = _pass_arrival(safe[t], bool(far_safe[t]), pairs, shift, (rad + eps) / hx,
                                     (v * T[l] + eps) / hx, pad)
-            # the far state: after T it is far, or within v T of the grid's outside, any velocity
-            band = ndimage.distance_transform_edt(np.pad(np.ones(positions.shape, bool), 1)) <= v * T[l] / hx + 1
+            # the far state: after T it is far, or within v T (+ eps, as every reach) of the grid's
+            # outside, any velocity; a cell with d cells between it and the outside is d + 1 away
+            # in the padded transform
+            band = ndimage.distance_transform_edt(np.pad(np.ones(positions.shape, bool), 1)) <= (v * T[l] + eps) / hx + 1
             band = band[1:-1, 1:-1]
             far_ok = bool(far_safe[t]) and bool(safe[t][band][:, valid].all())
             reach_cache[key] = (grid_ok, far_ok)

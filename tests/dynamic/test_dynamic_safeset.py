@@ -216,6 +216,19 @@ def test_checker_blocks_hold_the_moved_cell_whatever_the_rounding():
         assert len(corners) == (2 if abs(x - round(x)) < 1e-9 else 1)
 
 
+def test_far_state_band_counts_the_cell_at_exactly_v_T_from_the_outside():
+    """k = 0.7 on the square: the diagonal's v T / hx = 1.4 / 0.1 rounds to 13.999999999999998,
+    so without the eps every other reach gets the solver left out the row of cells exactly
+    v T inside the grid's edge when the far state arrives, which the checker (counting depths
+    in whole cells) caught: the certificate now passes."""
+    game = kpdyn.Game(SQUARE, 1, 0.7, capture_radius=0.05)
+    assert 0.7 * 2.0 / 0.1 < 14
+    result = dynamic_safe_set(game, Limits(0.25), hx=0.1, hv=0.2)
+    assert result.success
+    report = check_dynamic_safe_set(game, Limits(0.25), result.certificate)
+    assert report.ok, report.violations
+
+
 @pytest.mark.slow
 def test_solver_certificate_passes_the_checker_where_a_shift_rounds_to_an_integer():
     # k found by a trace: a velocity-cell centre shift lands within rounding of a cell boundary
