@@ -118,6 +118,8 @@ NOT_RUN = {  # times on 2 shared cores
     "--dynamic-cells 0.025,0.1": "fine position-velocity cells: about 15 minutes, and 6 more for its check",
     "kpdyn critical-speed --layout regular:5 --pursuers 2 --evader grid --cell-size 0.035":
         "22 probes, most of them two-pursuer grids of 50-150 s: about 18 minutes",
+    "kpdyn critical-speed --layout regular:5 --pursuers 2 --capture-radius 0.05 --evader grid --cell-size 0.035":
+        "24 probes, most of them two-pursuer grids: about 14 minutes",
 }
 EXIT = {  # the exit status a command is shown for, where it is not 0
     VERIFY: 1,  # the README shows how a kinematic strategy fails at a = 10: exit 1, naming the first failure
