@@ -116,6 +116,8 @@ NOT_RUN = {  # times on 2 shared cores
     "--save a025.json": "a position-velocity grid at k = 2: about 18 minutes",
     "kpdyn solve --layout regular:4 --pursuers 1 --capture-radius 0.05 --speed 1 --max-acceleration 0.5 "
     "--dynamic-cells 0.025,0.1": "fine position-velocity cells: about 15 minutes, and 6 more for its check",
+    "kpdyn solve --layout regular:4 --pursuers 1 --capture-radius 0.05 --speed 1.2 --max-acceleration 0.5 "
+    "--dynamic-cells 0.035,0.1": "finer position-velocity cells at k = 1.2: about 20 minutes with its check",
     "kpdyn critical-speed --layout regular:5 --pursuers 2 --evader grid --cell-size 0.035":
         "22 probes, most of them two-pursuer grids of 50-150 s: about 18 minutes",
     "kpdyn critical-speed --layout regular:5 --pursuers 2 --capture-radius 0.05 --evader grid --cell-size 0.035":
