@@ -108,7 +108,10 @@ def estimate_dynamic_bytes(game: Game, hx: float, hv: float) -> int:
     positions, velocities, _ = dynamic_grids(game, hx, hv)
     n = game.layout.n
     states = positions.cells * velocities.cells
-    return int(states * (2 * n + n * (n - 1) + 40) + 64 * 2**20)
+    # per state: free masks (one per lane), safe, action and capture (per anchor), the arrival
+    # cache (about two per target), and about 80 bytes of working arrays (labels, masks, the
+    # checker's copies); traced peaks on the square reach 0.8 of this (tested)
+    return int(states * (5 * n + n * (n - 1) + 80) + 64 * 2**20)
 
 
 def _free_masks(game: Game, limits: Limits, positions, velocities, valid, samples, eps) -> np.ndarray:

@@ -200,10 +200,14 @@ def check_dynamic_safe_set(game: Game, limits, certificate, *, tol: float = SAFE
                 if not (far_safe[t] and (safe[t][band] | ~valid[None]).all()):
                     report(f"anchor {s}: the far state passes to {t} but may arrive in an unsafe state")
             if moving.any():
-                states = np.argwhere(moving)
-                bad = ~_free(game, a, cert, s, t, states, eps)
-                if bad.any():
-                    report(f"anchor {s}: state {states[bad][0].tolist()} passes to {t} but may meet the ball")
+                slab = max(1, 1_000_000 // max(1, moving[0].size))  # position rows per batch: bounded index arrays
+                for i0 in range(0, pos.shape[0], slab):
+                    states = np.argwhere(moving[i0:i0 + slab])
+                    states[:, 0] += i0
+                    bad = ~_free(game, a, cert, s, t, states, eps)
+                    if bad.any():
+                        report(f"anchor {s}: state {states[bad][0].tolist()} passes to {t} but may meet the ball")
+                        break
                 key = (t, round(T, 12))
                 if key not in arrivals:
                     arrivals[key] = _arrival(cert, safe[t], bool(far_safe[t]), v, a, T, eps, valid)

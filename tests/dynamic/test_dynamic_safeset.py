@@ -356,6 +356,28 @@ def test_bad_inputs_are_one_line_errors():
         dynamic_safe_set(game, Limits(1.0), hx=0.005, hv=0.01)
 
 
+@pytest.mark.parametrize("k, a, cells", [(0.6, 1.0, (0.07, 0.09)), (0.7, 0.25, (0.1, 0.2))])
+def test_memory_estimate_bounds_the_solve_and_its_check(k, a, cells):
+    """The estimate the memory cap is tested against is above the traced peak (numpy buffers
+    included) of the solve and of the independent check, the estimate's fixed 64 MiB aside."""
+    import tracemalloc
+
+    from kpdyn.dynamic.safeset import estimate_dynamic_bytes
+
+    game = kpdyn.Game(SQUARE, 1, k, capture_radius=0.05)
+    need = estimate_dynamic_bytes(game, *cells) - 64 * 2**20
+    tracemalloc.start()
+    try:
+        result = dynamic_safe_set(game, Limits(a), hx=cells[0], hv=cells[1])
+        solve_peak = tracemalloc.get_traced_memory()[1]
+        tracemalloc.reset_peak()
+        assert result.success and check_dynamic_safe_set(game, Limits(a), result.certificate).ok
+        check_peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    assert solve_peak <= need and check_peak <= need, (solve_peak / need, check_peak / need)
+
+
 def test_dynamic_certificate_round_trips_through_a_file(certificate, tmp_path):
     from kpdyn.persistence import read, save
     from kpdyn.recheck import recheck
