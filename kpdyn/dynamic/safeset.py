@@ -32,7 +32,7 @@ from scipy import ndimage
 from ..errors import InvalidInputError
 from ..game import Game
 from ..kinematic.grid import CellGrid
-from ..kinematic.cell_gap import cell_hull_gap
+from ..kinematic.cell_gap import cells_clear_hull
 from ..kinematic.regions import lane_set
 from ..kinematic.safeset import SafeSetResult, no_fixed_point, sweep_to_fixed_point
 from ..numerics import SAFE_SET_TOL
@@ -126,8 +126,7 @@ def _free_masks(game: Game, limits: Limits, positions, velocities, valid, sample
     for l in range(len(lanes)):
         T = lanes.lengths[l] / ve
         # the speed cap alone frees the cells apart from the kinematic region (hull of two discs)
-        kin_free = cell_hull_gap(centres, 0.5 * positions.h, lanes.starts[l], r, lanes.ends[l],
-                                 r + v * T) > eps * (1.0 + 1e-3)  # a hair above the checker's eps
+        kin_free = cells_clear_hull(centres, 0.5 * positions.h, lanes.starts[l], r, lanes.ends[l], r + v * T, eps)
         free_states(centres[..., 0], centres[..., 1], wc[..., 0], wc[..., 1], valid, kin_free,
                     float(lanes.starts[l][0]), float(lanes.starts[l][1]), float(lanes.directions[l][0] * ve),
                     float(lanes.directions[l][1] * ve), T, r, 0.5 * positions.h, 0.5 * velocities.h, a, v, ve,

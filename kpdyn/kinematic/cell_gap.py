@@ -20,7 +20,7 @@ import math
 
 import numpy as np
 
-__all__ = ["cell_hull_gap"]
+__all__ = ["cell_hull_gap", "cells_clear_hull"]
 
 _AXES = np.array([[1.0, 0.0], [-1.0, 0.0], [0.0, 1.0], [0.0, -1.0]])
 _CORNERS = np.array([[1.0, 1.0], [1.0, -1.0], [-1.0, 1.0], [-1.0, -1.0]])
@@ -54,3 +54,10 @@ def cell_hull_gap(centres, half: float, a, ra: float, b, rb: float) -> np.ndarra
     hull_side = np.minimum(u @ a - ra, u @ b - rb)
     cell_side = np.einsum("...kd,...d->...k", u, c) + half * (np.abs(u[..., 0]) + np.abs(u[..., 1]))
     return (hull_side - cell_side).max(axis=-1)
+
+
+def cells_clear_hull(centres, half: float, a, ra: float, b, rb: float, eps: float) -> np.ndarray:
+    """Squares certainly apart from the hull by more than `eps`: the gap must exceed a thousandth
+    more than `eps`, so that the checker's exact distance (computed another way, `eps` its own
+    slack) cannot round the other way."""
+    return cell_hull_gap(centres, half, a, ra, b, rb) > eps * (1.0 + 1e-3)

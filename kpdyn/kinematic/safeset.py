@@ -32,7 +32,7 @@ from ..game import Game
 from ..numerics import SAFE_SET_TOL
 from ..validation import count, require_game
 from .grid import CellGrid, cell_grid
-from .cell_gap import cell_hull_gap
+from .cell_gap import cells_clear_hull
 from .regions import lane_set
 
 __all__ = ["SafeSetCertificate", "SafeSetResult", "safe_set", "estimate_bytes", "MAX_GRID_PURSUERS",
@@ -134,8 +134,8 @@ def _free_cells(grid: CellGrid, centres: np.ndarray, lanes, l: int, eps: float) 
     i1, j1 = np.clip(np.ceil((hi - grid.origin) / grid.h).astype(int), 0, size)
     if i0 >= i1 or j0 >= j1:
         return free
-    free[i0:i1, j0:j1] = cell_hull_gap(centres[i0:i1, j0:j1], 0.5 * grid.h, lanes.starts[l], r, lanes.ends[l],
-                                       reach) > eps * (1.0 + 1e-3)  # a hair above the checker's eps
+    free[i0:i1, j0:j1] = cells_clear_hull(centres[i0:i1, j0:j1], 0.5 * grid.h, lanes.starts[l], r, lanes.ends[l],
+                                          reach, eps)
     return free
 
 
