@@ -52,12 +52,12 @@ def test_dynamic_verdicts_reuse_the_kinematic_evader_certificate():
 
 
 def test_the_cruise_ladder_never_turns_a_slower_evader_win_into_a_verdict():
-    # k = 0.609 lies inside the kinematic bracket [0.6074, 0.6114]: no grid certificate of its own,
-    # but 0.9 * 0.609 has one. At a = 1000 the dynamic grid is not tried (a L / v_e^2 > 20) and the
+    # k = 0.61 lies inside the kinematic bracket [0.6084, 0.6114]: no grid certificate of its own,
+    # but 0.9 * 0.61 has one. At a = 1000 the dynamic grid is not tried (a L / v_e^2 > 20) and the
     # ladder's slower cruise games must not lend their evader win to this game
-    game = kpdyn.Game(SQUARE, 1, 0.609, capture_radius=0.05)
+    game = kpdyn.Game(SQUARE, 1, 0.61, capture_radius=0.05)
     assert kpdyn.solve(game, evader="grid").outcome != "evader"
-    assert kpdyn.solve(game.with_speed(0.609 * 0.9), evader="grid").outcome == "evader"
+    assert kpdyn.solve(game.with_speed(0.61 * 0.9), evader="grid").outcome == "evader"
     sol = kpdyn.solve(game, limits=Limits(1000.0), cruise_ladder=(1.0, 0.9))
     assert sol.outcome != "evader"
 
