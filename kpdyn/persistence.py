@@ -99,7 +99,7 @@ def _strategy_dict(strategy: Strategy | None) -> dict | None:
               "responses": {str(t): int(z) for t, z in sorted(nd.responses.items())}} for nd in strategy.nodes]
     caps = strategy.caps
     return {"nodes": nodes, "hub": None if strategy.hub is None else np.asarray(strategy.hub, float).tolist(),
-            "caps": {"speed": caps.speed, "acceleration": caps.acceleration, "creep": caps.creep},
+            "caps": {"speed": caps.speed, "acceleration": caps.acceleration, "creep": caps.creep, "jerk": caps.jerk},
             "tolerates": {"position_error": strategy.tolerates.position_error,
                           "reaction_delay": strategy.tolerates.reaction_delay}}
 
@@ -272,7 +272,7 @@ def _tolerates(data) -> Tolerances:
 
 def _caps(data) -> Caps:
     return Caps(*(field(data, key, "a number", null=True) if key in data else None
-                  for key in ("speed", "acceleration", "creep")))
+                  for key in ("speed", "acceleration", "creep", "jerk")))
 
 
 def _certificate(data):

@@ -365,3 +365,14 @@ def test_box_and_jerk_limits_are_rechecked(dynamic, tmp_path, capsys):
     assert code == 1 and "needs jerk without bound" in out.out
     with pytest.raises(kpdyn.InvalidInputError, match="limits must be a kpdyn.dynamic.Limits or None"):
         kpdyn.save(dynamic.strategy, tmp_path / "x.json", game=dynamic.game, limits=1e4)
+
+
+def test_a_jerk_limited_solution_keeps_its_jerk_cap_on_disk(tmp_path, capsys):
+    """The jerk cap is part of the certificate: lost on disk, `kpdyn check` would refuse the strategy."""
+    game = kpdyn.Game(kpdyn.regular_polygon(4), 1, 1.3, capture_radius=0.05)
+    sol = kpdyn.solve(game, limits=Limits(5.0, max_jerk=50.0), evader="none")
+    assert sol.outcome == "pursuers" and sol.strategy.caps.jerk == 50.0
+    path = kpdyn.save(sol, tmp_path / "jerk.json")
+    assert kpdyn.load(path).strategy.caps == sol.strategy.caps
+    code, out = _check_cli(path, capsys)
+    assert code == 0, out.out

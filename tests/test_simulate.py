@@ -146,8 +146,8 @@ def test_invalid_input_is_rejected(pentagon):
         simulate(game, strategy, GreedyEvader(), start_anchor=5)
     with pytest.raises(kpdyn.InvalidInputError, match="start_positions"):
         simulate(game, strategy, GreedyEvader(), start_anchor=0, start_positions=[[0, 0]])
-    with pytest.raises(kpdyn.InvalidInputError, match="max_jerk"):
-        simulate(game, strategy, GreedyEvader(), start_anchor=0, limits=Limits(10.0, max_jerk=100.0))
+    with pytest.raises(kpdyn.InvalidInputError, match="limits.norm"):
+        simulate(game, strategy, GreedyEvader(), start_anchor=0, limits=Limits(10.0, norm="box"))
     with pytest.raises(kpdyn.InvalidInputError, match="pursuer"):
         simulate(kpdyn.Game(game.layout, 3, 0.35), strategy, GreedyEvader(), start_anchor=0)
     with pytest.raises(kpdyn.InvalidInputError, match="depth"):

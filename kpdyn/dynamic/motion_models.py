@@ -7,7 +7,8 @@ A `MotionModel` answers, for straight-line motion with top speed `v` (distance /
   That linear tail is what makes the inner regions of `interception` convex;
 - `rest_to_rest_distance(T)`, `rest_to_rest_time(d)`: time-optimal moves that end at rest;
 - `brake_time(u)`: a sound upper bound on the time to rest from any state of a creeping move
-  (top speed `u`), and `brake_offset(u)`: how far from its segment the pursuer can stop.
+  (top speed `u`, top acceleration `creep_acceleration(u)`), and `brake_offset(u)`: how far
+  from its segment the pursuer can stop.
 
 `model_for(speed, limits)` picks the implementation: `DoubleIntegrator` (`|x''| <= a`) or
 `JerkLimited` (`|x''| <= a`, `|x'''| <= j`; creeping moves are planned with acceleration at most
@@ -45,6 +46,8 @@ class MotionModel(Protocol):
 
     def brake_offset(self, creep: float) -> float: ...
 
+    def creep_acceleration(self, creep: float) -> float: ...
+
 
 class DoubleIntegrator:
     """`|x'| <= speed`, `|x''| <= acceleration`: bang-coast-bang (docs/model.md section 5)."""
@@ -75,6 +78,10 @@ class DoubleIntegrator:
 
     def brake_offset(self, creep: float) -> float:
         return 0.0  # braking along the segment stops on it (the plan itself stops at its end)
+
+    def creep_acceleration(self, creep: float) -> float:
+        """Top acceleration of a creeping move (distance / time^2): the full bound."""
+        return self.acceleration
 
 
 class JerkLimited:
@@ -142,15 +149,17 @@ class JerkLimited:
             lo, hi = np.where(ok, mid, lo), np.where(ok, hi, mid)
         return lo
 
-    def _creep_acceleration(self, creep: float) -> float:
-        return min(self.acceleration, math.sqrt(creep * self.jerk))
+    def creep_acceleration(self, creep: float) -> float:
+        """Top acceleration of a creeping move at speed `creep`: `min(a, sqrt(u j))`, which
+        keeps `brake_time` short (distance / time^2)."""
+        return min(self.acceleration, math.sqrt(min(creep, self.speed) * self.jerk))
 
     def brake_time(self, creep: float) -> float:
         """From any state of a creep at speed `<= u` and acceleration `<= A = min(a, sqrt(u j))`:
         bring the acceleration to 0 (`<= A/j`, the speed changes by `<= A^2/(2j) <= u/2`), then
         stop from at most `1.5 u` along the line (or from `u/2` backwards)."""
         u = min(creep, self.speed)
-        return self._creep_acceleration(u) / self.jerk + float(self._ramp(1.5 * u))
+        return self.creep_acceleration(u) / self.jerk + float(self._ramp(1.5 * u))
 
     def brake_offset(self, creep: float) -> float:
         """At most `1.5 u` for `brake_time(u)`: the stop may lie past the segment's end."""

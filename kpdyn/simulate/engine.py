@@ -188,12 +188,12 @@ class Engine:
         self.flights += 1
         s = phase.state.anchor
         leg = phase.leg_at(time)
-        x, w = leg.state(time)
+        x, w, acc = leg.motion(time)
         p = self.game.layout.anchors
         T = self.game.pass_time(s, target)
         ball = Ball(time, p[s], (p[target] - p[s]) / T, time + T)
         node = None
-        plan = self.mover.intercept(time, x, w, s, target)
+        plan = self.mover.intercept(time, x, w, s, target, acc)
         if plan is not None:
             action = Action.INTERCEPT
         elif leg.node is None:
@@ -202,11 +202,11 @@ class Engine:
             node = self.nodes[leg.node].responses.get(target)
             if node is not None:
                 y = np.asarray(self.nodes[node].positions, float)
-                plan, action = self.mover.go(time, x, w, y, LegKind.RESPONSE, node, node), Action.RESPOND
+                plan, action = self.mover.go(time, x, w, y, LegKind.RESPONSE, node, node, acc), Action.RESPOND
             else:
                 goal = HUB if self.hub is not None else None
                 y = self.hub if self.hub is not None else x
-                plan, action = self.mover.go(time, x, w, y, LegKind.RECOVER, None, goal), Action.LOST
+                plan, action = self.mover.go(time, x, w, y, LegKind.RECOVER, None, goal, acc), Action.LOST
         hit = plan.first_contact(ball, time, time + T, self.radius)
         if hit is not None:
             return Flight(time, s, target, action, plan, node, True, hit[0], hit[1], None)

@@ -1,19 +1,20 @@
 """Pursuer motion as pieces of constant acceleration, and exact first-contact times.
 
 Every motion the simulator produces is a sequence of *pieces*: on `[t0, t1]` a pursuer is at
-`p0 + v0 s + acc s^2 / 2`, `s = t - t0`. Kinematic pursuers only have straight lines at full
-speed and holds (`acc = 0`); acceleration-bounded ones also brake, move bang-coast-bang and
-accelerate towards an interception point, each piece with a constant acceleration. The ball
+`p0 + v0 s + acc s^2 / 2 + jerk s^3 / 6`, `s = t - t0`. Kinematic pursuers only have straight
+lines at full speed and holds (`acc = jerk = 0`); acceleration-bounded ones also brake, move
+time-optimally and accelerate towards an interception point, each piece one phase of Ruckig's
+profile (constant acceleration, or constant jerk with a jerk bound; `line_moves`). The ball
 moves at a constant velocity. So on a piece the squared distance from a pursuer to the ball is
-a polynomial in time (degree 2 for kinematic pieces, 4 otherwise), and the first time it falls
-to `R^2` is a root: `first_entry` solves it in closed form (degree 2) or from the polynomial's
-roots, polished by Newton steps (degree 4). No time stepping is involved.
+a polynomial in time (degree 2 for kinematic pieces, 4 with acceleration, 6 with jerk), and the
+first time it falls to `R^2` is a root: `first_entry` solves it in closed form (degree 2) or
+from the polynomial's roots, polished by Newton steps. No time stepping is involved.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from enum import Enum
 
 import numpy as np
@@ -43,24 +44,34 @@ class LegKind(str, Enum):
 
 @dataclass(frozen=True, eq=False)
 class Piece:
-    """One pursuer on `[t0, t1]` (time units): position `p0 + v0 s + acc s^2/2`, `s = t - t0`."""
+    """One pursuer on `[t0, t1]` (time units): position `p0 + v0 s + acc s^2/2 + jerk s^3/6`,
+    `s = t - t0`."""
 
     t0: float
     t1: float
     p0: np.ndarray
     v0: np.ndarray
     acc: np.ndarray
+    jerk: np.ndarray = field(default_factory=lambda: _ZERO)
 
     @property
     def still(self) -> bool:
-        return self.v0 is _ZERO and self.acc is _ZERO
+        return self.v0 is _ZERO and self.acc is _ZERO and self.jerk is _ZERO
 
     def at(self, t: float) -> tuple[np.ndarray, np.ndarray]:
         """Position and velocity at `t`, clamped to the piece."""
+        p, v, _ = self.motion(t)
+        return p, v
+
+    def motion(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Position, velocity and acceleration at `t`, clamped to the piece."""
         if self.still:
-            return self.p0, _ZERO
+            return self.p0, _ZERO, _ZERO
         s = min(max(t - self.t0, 0.0), self.t1 - self.t0)
-        return self.p0 + self.v0 * s + (0.5 * s * s) * self.acc, self.v0 + s * self.acc
+        if self.jerk is _ZERO:
+            return self.p0 + self.v0 * s + (0.5 * s * s) * self.acc, self.v0 + s * self.acc, self.acc
+        return (self.p0 + self.v0 * s + (0.5 * s * s) * self.acc + (s * s * s / 6.0) * self.jerk,
+                self.v0 + s * self.acc + (0.5 * s * s) * self.jerk, self.acc + s * self.jerk)
 
 
 def hold(t0: float, point) -> Piece:
@@ -104,14 +115,19 @@ class Leg:
 
     def state(self, t: float) -> tuple[np.ndarray, np.ndarray]:
         """Positions and velocities `(m, 2)` at time `t >= t0`."""
+        pos, vel, _ = self.motion(t)
+        return pos, vel
+
+    def motion(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Positions, velocities and accelerations `(m, 2)` at time `t >= t0`."""
         m = len(self.tracks)
-        pos, vel = np.empty((m, 2)), np.empty((m, 2))
+        pos, vel, acc = np.empty((m, 2)), np.empty((m, 2)), np.empty((m, 2))
         for j, track in enumerate(self.tracks):
             for piece in track:
                 if t <= piece.t1:
                     break
-            pos[j], vel[j] = piece.at(t)
-        return pos, vel
+            pos[j], vel[j], acc[j] = piece.motion(t)
+        return pos, vel, acc
 
     def first_contact(self, ball: Ball, ta: float, tb: float, radius: float):
         """Earliest `(time, pursuer)` in `[ta, tb]` with a pursuer within `radius` of `ball`, or None."""
@@ -121,10 +137,10 @@ class Leg:
                 lo, hi = max(ta, piece.t0), min(tb, piece.t1, best[0] if best else _INF)
                 if hi < lo:
                     continue
-                p, v = piece.at(lo)
+                p, v, acc = piece.motion(lo)
                 b = ball.at(lo)
                 bv = ball.velocity if ball.t1 > lo else _ZERO
-                hit = first_entry(p - b, v - bv, 0.5 * piece.acc, radius, hi - lo)
+                hit = first_entry(p - b, v - bv, 0.5 * acc, radius, hi - lo, piece.jerk / 6.0)
                 if hit is not None:
                     if best is None or lo + hit < best[0]:
                         best = (lo + hit, j)
@@ -136,16 +152,18 @@ def _dot(a, b) -> float:
     return float(a[0] * b[0] + a[1] * b[1])
 
 
-def first_entry(c0, c1, c2, radius: float, length: float) -> float | None:
-    """First `s` in `[0, length]` with `|c0 + c1 s + c2 s^2| <= radius`, or None.
+def first_entry(c0, c1, c2, radius: float, length: float, c3=_ZERO) -> float | None:
+    """First `s` in `[0, length]` with `|c0 + c1 s + c2 s^2 + c3 s^3| <= radius`, or None.
 
-    Closed form when `c2 = 0`; otherwise the smallest real root of the quartic
-    `|w(s)|^2 - radius^2` in the interval (from its companion matrix, then Newton steps).
+    Closed form when `c2 = c3 = 0`; otherwise the smallest real root of the polynomial
+    `|w(s)|^2 - radius^2` (degree 4 or 6) in the interval (from its companion matrix, then
+    Newton steps).
     """
     f0 = _dot(c0, c0) - radius * radius
     if f0 <= 0.0:
         return 0.0
-    if c2[0] == 0.0 and c2[1] == 0.0:
+    cubic = c3[0] != 0.0 or c3[1] != 0.0
+    if c2[0] == 0.0 and c2[1] == 0.0 and not cubic:
         a, half_b = _dot(c1, c1), _dot(c0, c1)
         if a == 0.0 or half_b >= 0.0:
             return None
@@ -157,10 +175,16 @@ def first_entry(c0, c1, c2, radius: float, length: float) -> float | None:
             return None
         s = f0 / (math.sqrt(disc) - half_b)  # the smaller root, without cancellation
         return s if s <= length else None
-    reach = math.hypot(c1[0], c1[1]) * length + math.hypot(c2[0], c2[1]) * length * length
+    reach = (math.hypot(c1[0], c1[1]) * length + math.hypot(c2[0], c2[1]) * length * length
+             + math.hypot(c3[0], c3[1]) * length ** 3)
     if math.sqrt(f0 + radius * radius) - reach > radius:  # too far apart to meet in the interval
         return None
-    coeffs = [f0, 2 * _dot(c0, c1), _dot(c1, c1) + 2 * _dot(c0, c2), 2 * _dot(c1, c2), _dot(c2, c2)]
+    if not cubic:
+        coeffs = [f0, 2 * _dot(c0, c1), _dot(c1, c1) + 2 * _dot(c0, c2), 2 * _dot(c1, c2), _dot(c2, c2)]
+        return first_root(coeffs, 0.0, length)
+    c = (c0, c1, c2, c3)
+    coeffs = [sum(_dot(c[i], c[k - i]) for i in range(max(0, k - 3), min(k, 3) + 1)) for k in range(7)]
+    coeffs[0] = f0
     return first_root(coeffs, 0.0, length)
 
 

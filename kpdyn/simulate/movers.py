@@ -1,20 +1,22 @@
 """How pursuers move: straight lines at full speed (kinematic) or acceleration-bounded moves.
 
-A mover builds `Leg`s of constant-acceleration pieces (`motion`):
+A mover builds `Leg`s of polynomial pieces (`motion`):
 
-- `go(t0, positions, velocities, targets)`: every pursuer to its target, each on its own
-  straight line, each as fast as it can; early arrivals wait. Kinematic: full speed at once.
-  Dynamic: a pursuer that is moving first brakes along its velocity (its stop lies on the rest
-  of its straight segment, as the dynamic checker assumes), then moves rest-to-rest with
-  `kpdyn.dynamic.plan_transition` (Ruckig, time-optimal bang-coast-bang). The Ruckig trajectory
-  is split at its phase times into constant-acceleration pieces, each checked against Ruckig's
-  own evaluator.
-- `intercept(t0, positions, velocities, source, target)`: the earliest interception of the pass
-  `source -> target` that starts at `t0`, or None. Kinematic: the first root of
-  `|x - b(tau)| = R + v tau`. Dynamic: brake, then accelerate straight to the ball (reach
-  `D(tau)`, docs/model.md section 5), the sound inner model of the dynamic checker.
+- `go(t0, positions, velocities, targets, ..., accelerations)`: every pursuer to its target, each
+  on its own straight line, each as fast as it can; early arrivals wait. Kinematic: full speed at
+  once. Dynamic: a pursuer that is moving first stops along its line of motion (its stop lies on
+  the rest of its straight segment, as the dynamic checker assumes; with a jerk bound it starts
+  from its current acceleration and may overshoot by the model's `brake_offset`), then moves
+  rest-to-rest. Both are Ruckig's time-optimal one-dimensional profiles along the line, with the
+  jerk bound if there is one, read off phase by phase (`line_moves`), so the motion is exact.
+- `intercept(t0, positions, velocities, source, target, accelerations)`: the earliest
+  interception of the pass `source -> target` that starts at `t0`, or None. Kinematic: the first
+  root of `|x - b(tau)| = R + v tau`. Dynamic: stop, then ramp straight at the ball to full speed
+  and coast (reach `D(tau)`, docs/model.md section 5), the sound inner model of the dynamic
+  checker; the first contact is a polynomial root on each phase of the ramp.
 - Repositions and close-ins (the moves made while the ball rests) go at most at the strategy's
-  creep speed; every other move at its top speed.
+  creep speed, with the motion model's creep acceleration (`creep_acceleration`, which keeps
+  the braking delay the synthesis assumed); every other move at its top speed.
 - `close_in_targets(anchor, positions)`: where a rank-0 node walks: the anchor (kinematic) or
   the point `r/2` from it on each pursuer's line (dynamic; `kpdyn.dynamic.model.walk_points`).
 """
@@ -28,6 +30,7 @@ import numpy as np
 from ..errors import KpdynError
 from ..game import Game
 from ..numerics import SAMPLE_TOL
+from .line_moves import Phase, pieces_on_line, position_at, rest_to_rest, velocity_change
 from .motion import Leg, LegKind, Piece, first_root, hold
 
 __all__ = ["KinematicMover", "DynamicMover"]
@@ -60,7 +63,7 @@ class KinematicMover:
         self.game, self.radius = game, radius
         self.speed = game.pursuer_speed
 
-    def go(self, t0, positions, velocities, targets, kind, node, goal) -> Leg:
+    def go(self, t0, positions, velocities, targets, kind, node, goal, accelerations=None) -> Leg:
         v = self.speed
         tracks = []
         for p, q in zip(positions, targets):
@@ -94,7 +97,7 @@ class KinematicMover:
         tau = min(roots, default=_INF)
         return tau if tau <= T else None
 
-    def intercept(self, t0, positions, velocities, source, target) -> Leg | None:
+    def intercept(self, t0, positions, velocities, source, target, accelerations=None) -> Leg | None:
         ps, u, _ = _pass_geometry(self.game, source, target)
         ve = self.game.evader_speed
         taus = [self.intercept_time(p, source, target) for p in positions]
@@ -108,110 +111,111 @@ class KinematicMover:
 
 
 class DynamicMover:
-    """Double integrators bounded by `limits` (Euclidean norm, no jerk bound) at `pursuer_speed`;
-    repositions and close-ins at most at `creep` (distance / time; None: full speed)."""
+    """Pursuers bounded by `limits` (Euclidean norm; acceleration, and jerk if `limits.max_jerk`)
+    at `pursuer_speed`; repositions and close-ins at most at `creep` (distance / time; None: full
+    speed), with the acceleration the motion model allows a creep (`creep_acceleration`)."""
 
     def __init__(self, game: Game, limits, radius: float, creep: float | None = None):
+        from ..dynamic.motion_models import model_for
+
         self.game, self.limits, self.radius = game, limits, radius
-        self.speed, self.accel = game.pursuer_speed, limits.max_acceleration
+        self.speed, self.accel, self.jerk = game.pursuer_speed, limits.max_acceleration, limits.max_jerk
         self.creep = self.speed if creep is None else min(creep, self.speed)
-        self._games = {}  # one-pursuer games at each move speed, for plan_transition
+        self.creep_accel = model_for(self.speed, limits).creep_acceleration(self.creep)
+        # from rest to full speed, then coasting: the farthest-reach motion D(tau) of the model
+        ramp = velocity_change(0.0, 0.0, self.speed, self.speed, self.accel, self.jerk)
+        end, _ = position_at(ramp, sum(ph.duration for ph in ramp))
+        self._ramp = ramp + [Phase(_INF, end, self.speed, 0.0, 0.0)]
         self._moves: dict = {}
         self.planned = 0  # Ruckig plans made (cache misses)
 
-    # -- rest-to-rest moves, from Ruckig ---------------------------------------------------
-    def _phases(self, d: float, v: float) -> list[float]:
-        a = self.accel
-        if d <= v * v / a:
-            h = math.sqrt(d / a)
-            return [h, h]
-        return [v / a, d / v - v / a, v / a]
-
-    def _move(self, p, q, v):
-        """Relative pieces `(start, duration, p0, v0, acc)` of a rest-to-rest move p -> q at speed <= v."""
-        key = (p.tobytes(), q.tobytes(), v)
+    def _move(self, distance: float, creeping: bool) -> list[Phase]:
+        """Phases of the time-optimal rest-to-rest move over `distance`, at creep or top speed."""
+        key = (distance, creeping)
         hit = self._moves.get(key)
-        if hit is not None:
-            return hit
-        from ..dynamic import plan_transition
-
-        game = self._games.get(v)
-        if game is None:
-            g = self.game
-            game = self._games[v] = Game(g.layout, 1, v, g.evader_speed, g.capture_radius, g.evader_waits)
-        tr = plan_transition(p[None, :], q[None, :], game, self.limits, samples=2)
-        if not tr.success:
-            raise KpdynError(f"plan_transition failed on a rest-to-rest move {p.tolist()} -> {q.tolist()}: {tr.message}")
-        self.planned += 1
-        bounds = np.concatenate([[0.0], np.cumsum(self._phases(float(math.hypot(*(q - p))), v))])
-        states = [tr.at_time(t) for t in bounds]
-        pieces, scale = [], self.game.layout.scale
-        for k in range(len(bounds) - 1):
-            dt = bounds[k + 1] - bounds[k]
-            p0, v0 = states[k][0][0], states[k][1][0]
-            acc = (states[k + 1][1][0] - v0) / dt if dt > 0 else np.zeros(2)
-            end = p0 + v0 * dt + 0.5 * dt * dt * acc
-            if math.hypot(*(end - states[k + 1][0][0])) > SAMPLE_TOL * scale:
-                raise KpdynError(f"the Ruckig move {p.tolist()} -> {q.tolist()} is not bang-coast-bang "
-                                 f"(phase {k} ends {math.hypot(*(end - states[k + 1][0][0])):.3g} off)")
-            pieces.append((bounds[k], dt, p0, v0, acc))
-        self._moves[key] = hit = (pieces, float(bounds[-1]))
+        if hit is None:
+            v, a = (self.creep, self.creep_accel) if creeping else (self.speed, self.accel)
+            hit = self._moves[key] = rest_to_rest(distance, v, a, self.jerk)
+            self.planned += 1
         return hit
 
-    def _brake(self, t0, p, w):
+    def _brake(self, t0, p, w, acc):
+        """Stop along the current line of motion as fast as the bounds allow (jerk: from the
+        current acceleration, which lies on that line). Returns `(pieces, stop time, stop)`."""
         speed = math.hypot(w[0], w[1])
-        if speed == 0.0:
+        along = 0.0
+        if self.jerk is not None and acc is not None:
+            e = w / speed if speed > 0 else acc / max(math.hypot(acc[0], acc[1]), 1e-300)
+            along = float(acc @ e)
+        else:
+            e = w / speed if speed > 0 else np.zeros(2)
+        if speed == 0.0 and along == 0.0:
             return [], t0, np.array(p, float)
-        dt = speed / self.accel
-        acc = w * (-self.accel / speed)
-        stop = p + w * dt + 0.5 * dt * dt * acc
-        return [Piece(t0, t0 + dt, np.array(p, float), np.array(w, float), acc)], t0 + dt, stop
+        phases = velocity_change(speed, along, 0.0, self.speed, self.accel, self.jerk)
+        pieces, t, stop, _ = pieces_on_line(phases, t0, p, e)
+        return pieces, t, stop
 
-    def go(self, t0, positions, velocities, targets, kind, node, goal) -> Leg:
+    def go(self, t0, positions, velocities, targets, kind, node, goal, accelerations=None) -> Leg:
         w = np.zeros_like(positions) if velocities is None else velocities
-        v = self.creep if kind in (LegKind.REPOSITION, LegKind.CLOSE_IN) else self.speed
+        creeping = kind in (LegKind.REPOSITION, LegKind.CLOSE_IN)
+        scale = self.game.layout.scale
         tracks = []
-        for p, wj, q in zip(positions, w, targets):
-            pieces, start, stop = self._brake(t0, p, wj)
-            if math.hypot(*(q - stop)) > 0.0:
-                rel, duration = self._move(np.array(stop, float), np.array(q, float), v)
-                pieces += [Piece(start + s, start + s + dt, p0, v0, acc) for s, dt, p0, v0, acc in rel]
-                start += duration
+        for j, (p, wj, q) in enumerate(zip(positions, w, targets)):
+            pieces, start, stop = self._brake(t0, p, wj, None if accelerations is None else accelerations[j])
+            d = q - stop
+            dist = math.hypot(d[0], d[1])
+            if dist > 0.0:
+                moved, start, end, _ = pieces_on_line(self._move(dist, creeping), start, stop, d / dist)
+                if math.hypot(*(end - q)) > SAMPLE_TOL * scale:
+                    raise KpdynError(f"the Ruckig move {stop.tolist()} -> {q.tolist()} ends "
+                                     f"{math.hypot(*(end - q)):.3g} off its target")
+                pieces += moved
             tracks.append(tuple(pieces) + (hold(start, q),))
         return _leg(t0, tracks, targets, kind, node, goal)
 
     # -- interception: brake, then accelerate straight at the ball ---------------------------
     def _reach_time(self, stop, delay, source, target) -> float | None:
-        """Earliest `s >= 0` after braking with `|stop - b(delay + s)| <= R + D(s)`, or None."""
+        """Earliest `s >= 0` after braking with `|stop - b(delay + s)| <= R + D(s)`, or None;
+        `D` the ramp to full speed (the model's reach), one polynomial root per phase."""
         ps, u, T = _pass_geometry(self.game, source, target)
-        ve, v, a, R = self.game.evader_speed, self.speed, self.accel, self.radius
+        ve, R = self.game.evader_speed, self.radius
         if delay > T:
             return None
-        c = stop - ps - (ve * delay) * u
-        cc, cu = float(c @ c), float(c @ u)
-        if cc <= R * R:
-            return 0.0
         end = T - delay
-        ramp = v / a
-        if math.sqrt(cc) - ve * end - R - (0.5 * a * end * end if end <= ramp else v * end - 0.5 * v * ramp) > 0:
+        c = stop - ps - (ve * delay) * u
+        if float(c @ c) <= R * R:
+            return 0.0
+        reach_end, _ = position_at(self._ramp, end)
+        if math.sqrt(float(c @ c)) - ve * end - R - reach_end > 0:
             return None  # even running straight at the ball's path it cannot get there in time
-        # accelerating: |c - ve u s|^2 - (R + a s^2/2)^2
-        s = first_root([cc - R * R, -2 * ve * cu, ve * ve - R * a, 0.0, -0.25 * a * a], 0.0, min(ramp, end))
-        if s is not None or end <= ramp:
-            return s
-        Rc = R - 0.5 * v * v / a  # coasting: reach radius R + v s - v^2/(2a)
-        s0 = ramp
-        f0 = cc - 2 * ve * cu * s0 + ve * ve * s0 * s0 - (Rc + v * s0) ** 2
-        if f0 <= 0:
-            return s0
-        return first_root([cc - Rc * Rc, -2 * (ve * cu + Rc * v), ve * ve - v * v], s0, end)
+        s0 = 0.0
+        for ph in self._ramp:
+            if s0 > end:
+                return None
+            ck = c - (ve * s0) * u
+            cc, cu = float(ck @ ck), float(ck @ u)
+            rk = R + ph.p
+            if cc <= rk * rk:
+                return s0
+            # |ck - ve u s|^2 - (rk + v s + a s^2/2 + j s^3/6)^2, ascending powers of s
+            q = [rk, ph.v, 0.5 * ph.a, ph.j / 6.0]
+            sq = [sum(q[i] * q[k - i] for i in range(max(0, k - 3), min(k, 3) + 1)) for k in range(7)]
+            coeffs = [-x for x in sq]
+            coeffs[0] += cc
+            coeffs[1] -= 2 * ve * cu
+            coeffs[2] += ve * ve
+            hit = first_root(coeffs, 0.0, min(ph.duration, end - s0))
+            if hit is not None:
+                return s0 + hit
+            s0 += ph.duration
+        return None
 
-    def intercept(self, t0, positions, velocities, source, target) -> Leg | None:
+    def intercept(self, t0, positions, velocities, source, target, accelerations=None) -> Leg | None:
         ps, u, _ = _pass_geometry(self.game, source, target)
-        ve, v, a = self.game.evader_speed, self.speed, self.accel
+        ve = self.game.evader_speed
         tracks, aims, found = [], [], False
-        for p, w in zip(positions, velocities):
-            pieces, start, stop = self._brake(t0, p, w)
+        for j, (p, w) in enumerate(zip(positions, velocities)):
+            pieces, start, stop = self._brake(t0, p, w, None if accelerations is None else accelerations[j])
             s = self._reach_time(stop, start - t0, source, target)
             if s is None:
                 tracks.append(tuple(pieces) + (hold(start, stop),))
@@ -222,13 +226,8 @@ class DynamicMover:
             d = aim - stop
             dist = math.hypot(d[0], d[1])
             e = d / dist if dist > 0 else np.zeros(2)
-            t_acc = min(s, v / a)
-            pieces.append(Piece(start, start + t_acc, stop, np.zeros(2), a * e))
-            end_pos = stop + 0.5 * a * t_acc * t_acc * e
-            if s > t_acc:
-                pieces.append(Piece(start + t_acc, start + s, end_pos, v * e, np.zeros(2)))
-                end_pos = end_pos + v * (s - t_acc) * e
-            tracks.append(tuple(pieces) + (hold(start + s, end_pos),))
+            ramp, _, end_pos, _ = pieces_on_line(self._ramp, start, stop, e, until=s)
+            tracks.append(tuple(pieces) + tuple(ramp) + (hold(start + s, end_pos),))
             aims.append(end_pos)
         if not found:
             return None

@@ -45,11 +45,17 @@ def _check(game, strategy, evader, start_anchor, start_positions, limits, max_pa
         if x.shape != (m, 2) or not np.isfinite(x).all():
             raise InvalidInputError(f"start_positions must be a finite ({m}, 2) array, got shape {x.shape}")
     if require_limits(limits, optional=True) is not None:
-        require_motion(limits, jerk=False, box=False, what="the simulator")
+        require_motion(limits, jerk=True, box=False, what="the simulator")
     if isinstance(max_passes, bool) or not isinstance(max_passes, (int, np.integer)) or max_passes < 0:
         raise InvalidInputError(f"max_passes must be an integer >= 0, got {max_passes!r}")
     if not (isinstance(tol, (int, float)) and math.isfinite(tol) and tol > 0):
         raise InvalidInputError(f"tol must be a finite number > 0, got {tol!r}")
+
+
+def _jerk(strategy: Strategy, limits: Limits) -> float | None:
+    """The jerk the pursuers play with: no more than the limits allow, nor than the strategy's cap."""
+    bounds = [j for j in (strategy.caps.jerk, limits.max_jerk) if j is not None]
+    return min(bounds) if bounds else None
 
 
 def _record_rest(rec: Recorder, phase: RestPhase, until: float):
@@ -69,14 +75,15 @@ def simulate(game: Game, strategy: Strategy, evader: Evader, *, start_anchor: in
 
     The pursuers start at `start_positions` `(m, 2)` (default: the strategy's hub); if that is not
     a node at `start_anchor` they walk to the hub first. With `limits` (a `kpdyn.dynamic.Limits`)
-    they are double integrators (Ruckig rest-to-rest moves, braking before a response). The game
+    they are acceleration-bounded, and jerk-limited if `limits.max_jerk` or the strategy's caps say so
+    (Ruckig's time-optimal moves along straight lines, braking before a response). The game
     ends at the first capture, or after `max_passes` passes. `seed` seeds the generator handed
     to the evader. Capture means a pursuer within `r + tol * diameter` of the ball (first contact
-    solved exactly on each piece of constant acceleration); interceptions aim at
+    solved exactly on each polynomial piece of the motion); interceptions aim at
     `r + tol * diameter / 2`. The strategy may be played in a game slower than the one it was
     certified for: the pursuers then arrive late and some lanes are not held (see `engine`). The
-pursuers keep to `strategy.caps`: no faster (or, dynamic, no harder) than it says, repositions and
-close-ins at its creep speed.
+    pursuers keep to `strategy.caps`: no faster (or, dynamic, no harder) than it says, repositions
+    and close-ins at its creep speed.
     """
     _check(game, strategy, evader, start_anchor, start_positions, limits, max_passes, tol)
     slack = tol * game.layout.scale
@@ -84,7 +91,8 @@ close-ins at its creep speed.
     # the pursuers hold themselves to the strategy's caps (docs/model.md section 3)
     v, a, creep = strategy.caps.resolve(game.pursuer_speed, None if limits is None else limits.max_acceleration)
     play = game.with_speed(v)
-    mover = KinematicMover(play, aim) if limits is None else DynamicMover(play, Limits(a), aim, creep)
+    mover = KinematicMover(play, aim) if limits is None else DynamicMover(play, Limits(a, _jerk(strategy, limits)),
+                                                                          aim, creep)
     engine = Engine(game, strategy, mover, game.capture_radius + slack)
     rng = np.random.default_rng(seed)
     evader.reset(rng)
