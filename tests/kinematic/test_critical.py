@@ -15,8 +15,9 @@ def check_bracket(b, n, m):
     assert kpdyn.check_strategy(sol.game, sol.strategy).ok
 
 
-@pytest.mark.parametrize("n", range(3, 11))
+@pytest.mark.parametrize("n", [*range(3, 8), *(pytest.param(n, marks=pytest.mark.slow) for n in range(8, 11))])
 def test_one_pursuer_bracket_is_tight(n):
+    """n = 8..10 take 40-60 s each (slow suite)."""
     b = kpdyn.critical_speed(kpdyn.regular_polygon(n), 1, tol=1e-3)
     check_bracket(b, n, 1)
     assert b.low == pytest.approx(math.cos(math.pi / n), abs=1e-12)

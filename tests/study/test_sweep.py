@@ -77,9 +77,11 @@ def test_local_sweep_matches_direct_solves(tmp_path):
 
 
 def test_dask_cluster_gives_the_same_dataset(tmp_path):
+    """Cells only: the brackets' grid certificates are the same code on either engine, and cost
+    minutes twice over (the local test above covers them)."""
     distributed = pytest.importorskip("distributed")
-    study = write(tmp_path, "viadask")
-    local = run(write(tmp_path, "reference"), workers=1, progress=False)
+    study = write(tmp_path, "viadask", critical="false")
+    local = run(write(tmp_path, "reference", critical="false"), workers=1, progress=False)
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
                                   dashboard_address=None) as cluster:
         from kpdyn.cli import main
