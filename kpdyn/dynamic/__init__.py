@@ -2,6 +2,7 @@
 Ruckig and collocation moves, verification of kinematic strategies, dynamic verdicts."""
 
 from .checker import check_strategy
+from .close_in import CloseInRing, close_in_ring
 from .curve import SpeedCurve, critical_speed_curve
 from .interception import inner_lanes, lane_margin_from_rest, moving_lane_margins
 from .limits import Limits
@@ -15,4 +16,5 @@ from .verify import VerifyReport, verify
 __all__ = ["Limits", "Trajectory", "rest_to_rest_time", "rest_to_rest_distance", "reach_distance",
            "stopping_time", "stopping_distance", "lane_margin_from_rest", "moving_lane_margins", "inner_lanes",
            "plan_transition", "transition_time", "verify", "VerifyReport", "check_strategy", "solve",
-           "critical_speed", "critical_speed_curve", "SpeedCurve", "achieved_tolerances"]
+           "critical_speed", "critical_speed_curve", "SpeedCurve", "achieved_tolerances", "close_in_ring",
+           "CloseInRing"]
