@@ -29,7 +29,7 @@ import numpy as np
 
 from ..game import Game
 from .regions import exit_steps, lane_set, level_hull, margins, paired_margins
-from .transitions import bottleneck_batch, bottleneck_kernel, bottleneck_values
+from .transitions import bottleneck_assignment, bottleneck_batch, bottleneck_kernel, bottleneck_values
 
 __all__ = ["SynthesisNode", "Synthesis", "synthesise", "KinematicModel"]
 
@@ -92,8 +92,13 @@ class Synthesis:
 _DIRECTIONS = np.array([[np.cos(a), np.sin(a)] for a in np.pi * np.arange(4) / 4]).T
 
 
-def _permutations(m: int, limit: int = 6) -> np.ndarray:
-    if m <= limit:
+ENUMERATED = 6  # up to this many pursuers, answering permutations are enumerated (720 at m = 6)
+
+
+def _permutations(m: int) -> np.ndarray:
+    """Every permutation for `m <= ENUMERATED`; else only the identity, a table that grows with the
+    permutations the assignments find (`_Synthesiser._matched`)."""
+    if m <= ENUMERATED:
         return np.array(list(itertools.permutations(range(m))), dtype=int).reshape(-1, m)
     return np.arange(m)[None, :]
 
@@ -114,6 +119,7 @@ class _Synthesiser:
         self.reach = [self.model.reach(s) - self.delta for s in range(self.n)]
         self.hulls = [level_hull(ls, 2 * self.delta) for ls in self.lanes]  # 2x: rounding room
         self.perms = _permutations(self.m)
+        self._perm_rows = {tuple(int(k) for k in p): i for i, p in enumerate(self.perms)}
         self.nodes: list[SynthesisNode] = []
         self.by_anchor = [[] for _ in range(self.n)]
         self.born: list[int] = []  # round each node was made in
@@ -181,11 +187,32 @@ class _Synthesiser:
             gap = np.abs(shadows[upto:] - np.sort(y @ _DIRECTIONS, axis=0)).max(axis=(1, 2))
             new = upto + np.flatnonzero(gap <= reach[upto:])
             gap = y[None, :, None, :] - z[new][:, None, :, :]  # (Q, m, m, 2)
-            c = (gap[..., 0] ** 2 + gap[..., 1] ** 2)[:, np.arange(self.m), self.perms]  # (Q, P, m)
-            qi, p = np.nonzero((c <= (reach[new] * reach[new])[:, None, None]).all(axis=2))
+            if self.m <= ENUMERATED:
+                c = (gap[..., 0] ** 2 + gap[..., 1] ** 2)[:, np.arange(self.m), self.perms]  # (Q, P, m)
+                qi, p = np.nonzero((c <= (reach[new] * reach[new])[:, None, None]).all(axis=2))
+            else:
+                qi, p = self._matched(np.hypot(gap[..., 0], gap[..., 1]), reach[new])
             ni, pi = np.concatenate([ni, new[qi]]), np.concatenate([pi, p])
             self._answer_memo[y_id] = (ni, pi, len(z))
         return ni, pi
+
+    def _matched(self, cost, reach):
+        """For many pursuers: the candidates `q` of `cost (Q, m, m)` (pursuer j to point k) that some
+        permutation puts within `reach[q]` for every pursuer, each with the bottleneck-optimal one
+        (threshold and matching, exact: `bottleneck_assignment`). Returns candidate indices and rows of
+        `self.perms`, which grows by the permutations found."""
+        qi, rows = [], []
+        for q in range(len(cost)):
+            perm, value = bottleneck_assignment(cost[q])
+            if value <= reach[q]:
+                key = tuple(int(k) for k in perm)
+                row = self._perm_rows.get(key)
+                if row is None:
+                    row = self._perm_rows[key] = len(self.perms)
+                    self.perms = np.vstack([self.perms, perm[None, :]])
+                qi.append(q)
+                rows.append(row)
+        return np.asarray(qi, dtype=int), np.asarray(rows, dtype=int)
 
     def _response_steps(self, s, y, y_ids, d, pool, need):
         """Largest step along `d` answered by some node, per (search, lane): `(B, L)`, and answers.

@@ -525,8 +525,9 @@ def _kinematic_row(problem: RegionsProblem) -> RegionRow:
                        capture_radius=problem.capture_radius, method=problem.method, k_max=problem.k_max,
                        evader=problem.evader, h=problem.h, evader_waits=problem.evader_waits)
     failed = max((k for k, outcome, _ in b.probes if k < b.high and outcome != Outcome.PURSUERS), default=math.nan)
+    cert = b.low_certificate if b.low > 0 else None  # a bound of 0 says nothing (the angular one at r > 0)
     return RegionRow(math.inf, b.high, b.high_solution, "probe" if b.high_solution is not None else b.message,
-                     failed, b.low, b.low_certificate, "kinematic", math.nan)
+                     failed, b.low, cert, "kinematic", math.nan)
 
 
 def _kinematic_closure(tracer: _Tracer, kin: RegionRow, rows: list[RegionRow]) -> RegionRow:

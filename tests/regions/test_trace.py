@@ -109,6 +109,18 @@ def test_saved_trace_rechecks_and_a_tampered_certificate_does_not(trace, tmp_pat
     assert [(a, side) for a, side, _, _ in bad] == [(float(ds["acceleration"].values[0]), "high")]
 
 
+def test_a_trace_without_evader_certificates_saves_and_rechecks(tmp_path):
+    """`evader="none"`: every k_low is 0 and claims nothing, so there is no evader file to write
+    (it used to restate the void bound in a game with pursuer speed 0, and the save failed)."""
+    problem = RegionsProblem(regular_polygon(3), 1, capture_radius=0.05, tol=0.05, evader="none",
+                             dynamic_evader=False)
+    trace = trace_regions(problem, (10.0, 100.0), rows=2, width=0.5, max_rows=2)
+    assert np.all(trace.k_low == 0.0) and trace.kinematic.low_certificate is None
+    path = save(trace, tmp_path / "none.nc")
+    results = recheck_saved(open_regions(path), path)
+    assert results and all(ok for _, _, ok, _ in results), results
+
+
 def test_open_regions_refuses_other_files(tmp_path):
     with pytest.raises(InvalidInputError, match="no regions file"):
         open_regions(tmp_path / "missing.nc")
