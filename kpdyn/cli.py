@@ -66,6 +66,8 @@ def _parser() -> argparse.ArgumentParser:
     c.add_argument("--tol", type=float, default=1e-3, help="bracket resolution (default 1e-3)")
     c.add_argument("--scan", type=int, default=4,
                    help="probes below the bisected bracket, for wins a failed probe hid (default 4; 0: none)")
+    c.add_argument("--workers", type=int, default=1,
+                   help="pursuer probes decided at once, one process each (default 1)")
     v = sub.add_parser("verify", parents=[common], help="solve the kinematic game, then verify its strategy "
                        "under an acceleration bound")
     v.add_argument("--speed", type=float, required=True, help="absolute pursuer speed v_p (k = v_p / v_e)")
@@ -235,7 +237,8 @@ _FLAGS = {"layout": "--layout", "pursuers": "--pursuers", "pursuer_speed": "--sp
           "capture_radius": "--capture-radius", "max_acceleration": "--max-acceleration",
           "max_jerk": "--max-jerk", "tol": "--tol", "scan": "--scan", "h": "--cell-size", "creep": "--creep",
           "position_error": "--position-error", "reaction_delay": "--reaction-delay", "dynamic_cells": "--dynamic-cells",
-          "width": "--width", "rows": "--rows", "max_rows": "--max-rows", "budget": "--budget", "k_max": "--k-max"}
+          "width": "--width", "rows": "--rows", "max_rows": "--max-rows", "budget": "--budget", "k_max": "--k-max",
+          "workers": "--workers"}
 
 
 def _cell_pair(text: str) -> tuple[float, float]:
@@ -320,8 +323,8 @@ def main(argv=None) -> int:
             return 0
         from .verdicts import critical_speed
 
-        b = critical_speed(layout, args.pursuers, limits=limits, progress=True, scan=args.scan, **options,
-                           **_dynamic_options(args))
+        b = critical_speed(layout, args.pursuers, limits=limits, progress=True, scan=args.scan,
+                           workers=args.workers, **options, **_dynamic_options(args))
         print(f"critical speed ratio k* in [{b.low:.6f}, {b.high:.6f}]")
         print(b.message)
         print(f"time: {time.perf_counter() - start:.2f} s, {len(b.probes)} solves")

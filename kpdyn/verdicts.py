@@ -60,7 +60,7 @@ def critical_speed(layout: Layout, pursuers: int, *, limits=None, tol: float = 1
                    capture_radius: float = 0.0, method: str = "general", k_max: float = 2.0, scan: int = 4,
                    progress=None, evader: str = "auto", h: float | None = None, max_rounds: int = 16,
                    cruise_ladder=_UNSET, solver=None, evader_waits: bool = True, creep=_UNSET,
-                   position_error=_UNSET, reaction_delay=_UNSET, dynamic_cells=_UNSET):
+                   position_error=_UNSET, reaction_delay=_UNSET, dynamic_cells=_UNSET, workers: int = 1):
     """Certified bracket `kpdyn.SpeedBracket` of the critical speed ratio k* of `layout` with
     `pursuers` pursuers; with `limits` for the dynamic game (`kpdyn.dynamic.critical_speed`), else
     the kinematic one (`kpdyn.kinematic.critical_speed`, which documents the search).
@@ -72,7 +72,8 @@ def critical_speed(layout: Layout, pursuers: int, *, limits=None, tol: float = 1
     `reaction_delay`, `dynamic_cells`: dynamic game only (see `solve`);
     `solver` (kinematic game only): another decider of each probe, `solver(game, method=...,
     evader="none", max_rounds=...)` returning an object with an `outcome`; `evader_waits=False`:
-    the evader must pass at once on every arrival (see `kpdyn.Game`).
+    the evader must pass at once on every arrival (see `kpdyn.Game`); `workers`: pursuer probes
+    decided at once, each in its own process (see `kpdyn.kinematic.critical_speed`).
     """
     ladder = _dynamic_only(limits, cruise_ladder=cruise_ladder, creep=creep, position_error=position_error,
                            reaction_delay=reaction_delay, dynamic_cells=dynamic_cells)
@@ -83,7 +84,7 @@ def critical_speed(layout: Layout, pursuers: int, *, limits=None, tol: float = 1
         ladder = {"solver": solver}
     options = dict(tol=tol, evader_speed=evader_speed, capture_radius=capture_radius, method=method, k_max=k_max,
                    scan=scan, progress=progress, evader=evader, h=h, max_rounds=max_rounds,
-                   evader_waits=evader_waits)
+                   evader_waits=evader_waits, workers=workers)
     if limits is None:
         from .kinematic.critical import critical_speed as kinematic
 

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import replace
+from functools import partial
 
 from ..errors import InvalidInputError
 from ..game import Game
@@ -191,12 +192,13 @@ def critical_speed(layout: Layout, pursuers: int, limits: Limits, *, tol: float 
                    progress=None, evader: str = "auto", h: float | None = None, max_rounds: int = 16,
                    cruise_ladder=CRUISE_LADDER, known_low=None, evader_waits: bool = True,
                    creep: float | None = CREEP, position_error: float = 0.0,
-                   reaction_delay: float = 0.0, dynamic_cells=None) -> SpeedBracket:
+                   reaction_delay: float = 0.0, dynamic_cells=None, workers: int = 1) -> SpeedBracket:
     """Bracket the critical speed ratio with pursuers bounded by `limits`.
 
     Options as `kpdyn.kinematic.critical_speed` (`tol`, `capture_radius`, `method`, `progress`,
     `evader`, `h`, `known_low`...), plus `cruise_ladder`, `creep`, `position_error`,
-    `reaction_delay` and `dynamic_cells` (see `solve`).
+    `reaction_delay` and `dynamic_cells` (see `solve`), and `workers` (pursuer probes decided at
+    once, each in its own process; see `kpdyn.kinematic.critical_speed`).
     The acceleration bound is in distance / time^2, the same units as the layout and speeds.
 
     `low` is the kinematic evader bound (valid here: bounded acceleration only weakens the
@@ -228,8 +230,12 @@ def critical_speed(layout: Layout, pursuers: int, limits: Limits, *, tol: float 
         if dyn_cert is not None and k > known[0]:
             known = (k, dyn_cert)
 
-    def solver(game, **opts):  # the cruise ladder keeps the probes closer to monotone in k
-        return solve(game, limits, cruise_ladder=ladder, creep=creep, position_error=position_error,
-                     reaction_delay=reaction_delay, dynamic_cells=cells, **opts)
+    # the cruise ladder keeps the probes closer to monotone in k; a partial, so that workers can take it
+    solver = partial(_probe, limits=limits, cruise_ladder=ladder, creep=creep, position_error=position_error,
+                     reaction_delay=reaction_delay, dynamic_cells=cells)
+    return _kinematic_critical_speed(layout, pursuers, solver=solver, known_low=known, workers=workers, **options)
 
-    return _kinematic_critical_speed(layout, pursuers, solver=solver, known_low=known, **options)
+
+def _probe(game: Game, limits: Limits, **options) -> Solution:
+    """One pursuer probe of `critical_speed` (module level: worker processes import it)."""
+    return solve(game, limits, **options)

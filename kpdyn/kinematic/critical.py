@@ -4,7 +4,9 @@ from __future__ import annotations
 
 import math
 import time
+from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
+from multiprocessing import get_context
 
 from ..errors import InvalidInputError
 from ..game import Game
@@ -68,7 +70,7 @@ def check_bracket_options(layout, pursuers, options) -> tuple[float, float]:
 def critical_speed(layout: Layout, pursuers: int, *, tol: float = 1e-3, evader_speed: float = 1.0,
                    capture_radius: float = 0.0, method: str = "general", k_max: float = 2.0,
                    scan: int = 4, progress=None, solver=None, evader: str = "auto", h: float | None = None,
-                   known_low=None, evader_waits: bool = True, **solve_options) -> SpeedBracket:
+                   known_low=None, evader_waits: bool = True, workers: int = 1, **solve_options) -> SpeedBracket:
     """Bracket the critical speed ratio of `layout` with `pursuers` pursuers.
 
     `low` is the evader certificate's bound. `high` is found by probing upwards from `low`
@@ -89,10 +91,17 @@ def critical_speed(layout: Layout, pursuers: int, *, tol: float = 1e-3, evader_s
     certificate found earlier for the same layout, pursuers and capture radius (it holds for every
     motion model no stronger than the kinematic pursuers) instead of searching again.
     `evader_waits=False`: the evader must pass at once on every arrival (see `Game`).
+
+    `workers > 1` decides that many pursuer probes at once, each in its own process: the first
+    probes upwards go in pairs, the bisection splits its interval into `workers + 1` parts, and
+    the scan goes `workers` probes at a time. The bracket is as certified as a serial one, but it
+    may differ (the synthesis is not monotone in k, and the probes differ). `solver` must then be
+    picklable (a module-level function or a `functools.partial` of one).
     """
     tol, k_max = check_bracket_options(layout, pursuers, dict(
         tol=tol, k_max=k_max, scan=scan, method=method, evader=evader, h=h, progress=progress,
         evader_speed=evader_speed, capture_radius=capture_radius, **solve_options))
+    workers = count("workers", workers, 1)
     report = reporter(progress)
     if isinstance(report, StderrProgress):  # the default reporter also shows each probe's phases
         solve_options = {**solve_options, "progress": report}
@@ -105,35 +114,75 @@ def critical_speed(layout: Layout, pursuers: int, *, tol: float = 1e-3, evader_s
     else:
         low, cert = _evader_side(prober, timings, layout, pursuers, evader=evader, h=h, tol=tol, k_max=k_max,
                                  evader_speed=evader_speed, capture_radius=capture_radius, evader_waits=evader_waits)
-    failed, best = _probe_upwards(prober, low, tol, k_max)
-    if best is None:
-        timings["total"] = time.perf_counter() - start
-        return SpeedBracket(low, math.inf, cert, None, tuple(prober.probes),
-                            f"no pursuer win certified up to k = {k_max:g}", timings)
-    failed, best = _bisect(prober, failed, best, tol)
-    failed, best = _scan_below(prober, low, failed, best, int(scan), tol)
+    with prober.pool(workers):
+        failed, best = _probe_upwards(prober, low, tol, k_max)
+        if best is None:
+            timings["total"] = time.perf_counter() - start
+            return SpeedBracket(low, math.inf, cert, None, tuple(prober.probes),
+                                f"no pursuer win certified up to k = {k_max:g}", timings)
+        failed, best = _bisect(prober, failed, best, tol)
+        failed, best = _scan_below(prober, low, failed, best, int(scan), tol)
     msg = (f"evader wins below {low:.6g} ({cert.reason}); pursuers win from every start at "
            f"{best[0]:.6g}; not certified at {failed:.6g}")
     timings["total"] = time.perf_counter() - start
     return SpeedBracket(low, best[0], cert, best[1], tuple(prober.probes), msg, timings)
 
 
+def _decide(solver, game: Game, method: str, solve_options: dict):
+    """One pursuer probe, in this process or a worker: `(solution, seconds)`."""
+    t = time.perf_counter()
+    sol = solver(game, method=method, evader="none", **solve_options)
+    return sol, time.perf_counter() - t
+
+
 class _Prober:
-    """Decides the pursuer side at one speed ratio at a time, recording `(k, outcome, seconds)`."""
+    """Decides the pursuer side at one or several speed ratios, recording `(k, outcome, seconds)`."""
 
     def __init__(self, base: Game, solver, method: str, solve_options: dict, report):
         self.base, self.solver, self.method = base, solver, method
         self.solve_options, self.report = solve_options, report
         self.probes: list[tuple] = []
+        self.workers, self._pool = 1, None
 
-    def __call__(self, k: float) -> Solution:
-        t = time.perf_counter()
-        sol = self.solver(self.base.with_speed(k * self.base.evader_speed), method=self.method, evader="none",
-                          **self.solve_options)
-        self.probes.append((k, sol.outcome, time.perf_counter() - t))
+    def pool(self, workers: int):
+        """A context in which `many` uses `workers` processes (none for one worker)."""
+        prober = self
+
+        class _Scope:
+            def __enter__(self):
+                prober.workers = workers
+                if workers > 1:
+                    prober._pool = ProcessPoolExecutor(workers, mp_context=get_context("spawn"))
+                return prober
+
+            def __exit__(self, *exc):
+                if prober._pool is not None:
+                    prober._pool.shutdown(cancel_futures=True)
+                prober._pool, prober.workers = None, 1
+                return False
+
+        return _Scope()
+
+    def _record(self, k: float, sol: Solution, seconds: float) -> Solution:
+        self.probes.append((k, sol.outcome, seconds))
         if self.report is not None:
             self.report(k, sol)
         return sol
+
+    def __call__(self, k: float) -> Solution:
+        sol, seconds = _decide(self.solver, self.base.with_speed(k * self.base.evader_speed), self.method,
+                               self.solve_options)
+        return self._record(k, sol, seconds)
+
+    def many(self, ks) -> list[Solution]:
+        """Solutions at every speed ratio of `ks`, decided at once on the pool if there is one."""
+        ks = list(ks)
+        if self._pool is None or len(ks) < 2:
+            return [self(k) for k in ks]
+        options = {key: value for key, value in self.solve_options.items() if key != "progress"}
+        futures = [self._pool.submit(_decide, self.solver, self.base.with_speed(k * self.base.evader_speed),
+                                     self.method, options) for k in ks]
+        return [self._record(k, *future.result()) for k, future in zip(ks, futures)]
 
 
 def _evader_side(prober: _Prober, timings: dict, layout, pursuers, **options):
@@ -149,27 +198,34 @@ def _probe_upwards(probe: _Prober, low: float, tol: float, k_max: float):
     none up to `k_max`.
 
     Failing probes are the expensive ones: try just above `low` (often tight), then jump far
-    (64 tol) and double, so that the bisection starts from a short bracket.
+    (64 tol) and double, so that the bisection starts from a short bracket. With workers, the
+    next `probe.workers` of these speeds are decided at once.
     """
-    failed, step = low, tol
-    k = low + step
-    while k <= k_max:
-        sol = probe(k)
-        if sol.outcome == "pursuers":
-            return failed, (k, sol)
-        failed, step = k, (64 * tol if step == tol else 2 * step)
-        k = low + step
+    ks, step = [], tol
+    while low + step <= k_max:
+        ks.append(low + step)
+        step = 64 * tol if step == tol else 2 * step
+    failed = low
+    for i in range(0, len(ks), probe.workers):
+        chunk = ks[i:i + probe.workers]
+        for k, sol in zip(chunk, probe.many(chunk)):
+            if sol.outcome == "pursuers":
+                return failed, (k, sol)
+            failed = k
     return failed, None
 
 
 def _bisect(probe: _Prober, failed: float, best: tuple, tol: float):
-    """Halve `[failed, best]` until it is at most `tol` wide; the new `(failed, best)`."""
+    """Shrink `[failed, best]` until it is at most `tol` wide; the new `(failed, best)`. One
+    worker halves it; `w` workers split it into `w + 1` parts and keep the part where the first
+    win lies."""
     while best[0] - failed > tol:
-        k = 0.5 * (failed + best[0])
-        sol = probe(k)
-        if sol.outcome == "pursuers":
-            best = (k, sol)
-        else:
+        w = probe.workers
+        ks = [failed + (best[0] - failed) * i / (w + 1) for i in range(1, w + 1)]
+        for k, sol in zip(ks, probe.many(ks)):
+            if sol.outcome == "pursuers":
+                best = (k, sol)
+                break
             failed = k
     return failed, best
 
@@ -179,8 +235,11 @@ def _scan_below(probe: _Prober, low: float, failed: float, best: tuple, scan: in
     when there is room (over `2 tol`), and bisect down from the lowest that wins."""
     if failed - low > 2 * tol:
         grid = [low + (failed - low) * i / (scan + 1) for i in range(1, scan + 1)]
-        for below, k in zip([low] + grid, grid):
-            sol = probe(k)
-            if sol.outcome == "pursuers":
-                return _bisect(probe, below, (k, sol), tol)
+        below = low
+        for i in range(0, len(grid), probe.workers):
+            chunk = grid[i:i + probe.workers]
+            for k, sol in zip(chunk, probe.many(chunk)):
+                if sol.outcome == "pursuers":
+                    return _bisect(probe, below, (k, sol), tol)
+                below = k
     return failed, best

@@ -93,3 +93,18 @@ def test_scan_finds_a_win_below_a_failed_probe():
     assert scanned.low == low and len(scanned.probes) > len(plain.probes)
     with pytest.raises(kpdyn.InvalidInputError, match="scan"):
         kpdyn.critical_speed(layout, 3, solver=oracle, scan=-1)
+
+
+def test_workers_decide_probes_at_once_and_certify_the_same_way():
+    """Two worker processes: the same evader bound, a high within the serial one's tol (the probes
+    differ), a checked strategy, within tol of a failure (or the low), every probe recorded."""
+    lay = kpdyn.regular_polygon(6)
+    serial = kpdyn.critical_speed(lay, 2, tol=2e-3, scan=2)
+    par = kpdyn.critical_speed(lay, 2, tol=2e-3, scan=2, workers=2)
+    check_bracket(par, 6, 2)
+    assert par.low == serial.low and abs(par.high - serial.high) <= 2e-3
+    below = [k for k, outcome, _ in par.probes if outcome != "pursuers" and k < par.high]
+    assert par.high - max(below, default=par.low) <= 2e-3
+    assert len(par.probes) >= len(serial.probes)
+    with pytest.raises(kpdyn.InvalidInputError, match="workers"):
+        kpdyn.critical_speed(lay, 1, workers=0)
