@@ -88,6 +88,11 @@ QUICK = {
     "--dynamic-cells 0.025,0.1": "kpdyn solve --layout regular:4 --pursuers 1 --capture-radius 0.05 --speed 0.65 "
                                  "--max-acceleration 0.25 --dynamic-cells 0.1,0.2",
     "kpdyn plot examples/results/regions.nc --out maps.png": "kpdyn plot examples/results/quick_regions.nc --out maps.png",
+    # the pentagon's pursuer-side trace on two rows (the original is SLOW)
+    "kpdyn regions --layout regular:5 --pursuers 2 --capture-radius 0.05 --accelerations "
+    "0.25,0.5,1,2,5,10,20,50,100,1000 --evader none --max-rows 10 --out pent.nc --plot pent.png":
+        "kpdyn regions --layout regular:5 --pursuers 2 --capture-radius 0.05 --accelerations 5,50 --evader none "
+        "--rows 2 --max-rows 2 --tol 0.05 --out pent.nc --plot pent.png",
 }
 SLOW = {  # run as written, in the slow suite only
     "kpdyn critical-speed --layout regular:5 --pursuers 1",
@@ -97,8 +102,12 @@ SLOW = {  # run as written, in the slow suite only
     "kpdyn regions --layout regular:3 --pursuers 1 --capture-radius 0.05 --accelerations 2:100 --rows 3 --tol 0.02 "
     "--plot tri.png",  # about a minute with the position-velocity grid
     "kpdyn sweep examples/study_regions.toml",  # two traces, about 2 minutes
+    "kpdyn regions --layout regular:5 --pursuers 2 --capture-radius 0.05 --accelerations "
+    "0.25,0.5,1,2,5,10,20,50,100,1000 --evader none --max-rows 10 --out pent.nc --plot pent.png",  # 65 probes, about 5 minutes
 }
 NOT_RUN = {  # times on 2 shared cores
+    "python examples/06_play_sweep_certificates.py pent.certificates --depth 3 --samples 4":
+        "plays the certificates of the pentagon's trace above; the example itself runs on a sweep's",
     "python examples/01_reproduce_brackets.py --cases 11:5": "hours: 3-8 minutes a probe (README)",
     "kpdyn sweep examples/study_pentagon_hexagon.toml": "1080 cells: hours on 2 cores (README, Studies)",
     "kpdyn sweep STUDY.toml --scheduler tcp://host:8786": "needs a running dask.distributed scheduler",
