@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 import time
 from concurrent.futures import ProcessPoolExecutor
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from multiprocessing import get_context
 
@@ -144,24 +145,17 @@ class _Prober:
         self.probes: list[tuple] = []
         self.workers, self._pool = 1, None
 
+    @contextmanager
     def pool(self, workers: int):
-        """A context in which `many` uses `workers` processes (none for one worker)."""
-        prober = self
-
-        class _Scope:
-            def __enter__(self):
-                prober.workers = workers
-                if workers > 1:
-                    prober._pool = ProcessPoolExecutor(workers, mp_context=get_context("spawn"))
-                return prober
-
-            def __exit__(self, *exc):
-                if prober._pool is not None:
-                    prober._pool.shutdown(cancel_futures=True)
-                prober._pool, prober.workers = None, 1
-                return False
-
-        return _Scope()
+        """A context in which `many` decides probes on `workers` processes (none for one)."""
+        self.workers = workers
+        self._pool = ProcessPoolExecutor(workers, mp_context=get_context("spawn")) if workers > 1 else None
+        try:
+            yield self
+        finally:
+            if self._pool is not None:
+                self._pool.shutdown(cancel_futures=True)
+            self._pool, self.workers = None, 1
 
     def _record(self, k: float, sol: Solution, seconds: float) -> Solution:
         self.probes.append((k, sol.outcome, seconds))
