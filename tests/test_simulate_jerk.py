@@ -88,7 +88,7 @@ def jerky_square():
     return game, sol.strategy, limits
 
 
-def _bounds(tl, game, dt=1e-3):
+def _bounds(tl, dt=1e-3):
     """Largest speed, acceleration and jerk of the played motion, by finite differences."""
     times = np.arange(0.0, tl.capture_time, dt)
     _, x = tl.sample(times)
@@ -117,7 +117,7 @@ def test_jerk_limited_play_keeps_its_bounds_and_starts_off_the_hub(jerky_square)
                   limits=limits, max_passes=40)
     assert tl.events[1].kind is EventKind.HUB
     assert_exact_capture(game, tl)
-    speed, accel, jerk = _bounds(tl, game)
+    speed, accel, jerk = _bounds(tl)
     assert speed <= game.pursuer_speed * (1 + 1e-6)
     assert accel <= limits.max_acceleration * (1 + 1e-3)
     assert jerk <= limits.max_jerk * (1 + 1e-3)

@@ -16,6 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import KpdynError
+from .motion import Piece
 
 __all__ = ["Phase", "rest_to_rest", "velocity_change", "position_at", "pieces_on_line"]
 
@@ -115,8 +116,6 @@ def position_at(phases: list[Phase], s: float) -> tuple[float, float]:
 def pieces_on_line(phases: list[Phase], t0: float, origin, direction, until: float = _INF):
     """`simulate.motion.Piece`s of `phases` laid on the line `origin + x direction`, from time
     `t0`, cut at `t0 + until`. Returns `(pieces, end time, end position, end velocity)`."""
-    from .motion import Piece
-
     e = np.asarray(direction, float)
     o = np.asarray(origin, float)
     pieces, t = [], t0
