@@ -14,6 +14,7 @@ from the polynomial's roots, polished by Newton steps. No time stepping is invol
 from __future__ import annotations
 
 import math
+import operator
 from dataclasses import dataclass, field
 from enum import Enum
 
@@ -21,7 +22,7 @@ import numpy as np
 
 from ..numerics import ROUND_OFF, SAMPLE_TOL
 
-__all__ = ["HUB", "LegKind", "Piece", "Ball", "Leg", "hold", "first_entry", "first_root"]
+__all__ = ["HUB", "LegKind", "Piece", "Ball", "Leg", "hold", "first_entry", "first_root", "squared"]
 
 #: Goal marker of a leg whose pursuers walk to the strategy's hub.
 HUB = -1
@@ -182,10 +183,17 @@ def first_entry(c0, c1, c2, radius: float, length: float, c3=_ZERO) -> float | N
     if not cubic:
         coeffs = [f0, 2 * _dot(c0, c1), _dot(c1, c1) + 2 * _dot(c0, c2), 2 * _dot(c1, c2), _dot(c2, c2)]
         return first_root(coeffs, 0.0, length)
-    c = (c0, c1, c2, c3)
-    coeffs = [sum(_dot(c[i], c[k - i]) for i in range(max(0, k - 3), min(k, 3) + 1)) for k in range(7)]
+    coeffs = squared((c0, c1, c2, c3), _dot)
     coeffs[0] = f0
     return first_root(coeffs, 0.0, length)
+
+
+def squared(c, product=operator.mul) -> list:
+    """Ascending coefficients of the square of the polynomial with ascending coefficients `c`;
+    `product` multiplies two coefficients (numbers, or a dot product for planar vectors)."""
+    n = len(c)
+    return [sum(product(c[i], c[k - i]) for i in range(max(0, k - n + 1), min(k, n - 1) + 1))
+            for k in range(2 * n - 1)]
 
 
 def _polyval(c, s: float) -> float:

@@ -31,7 +31,7 @@ from ..errors import KpdynError
 from ..game import Game
 from ..numerics import SAMPLE_TOL
 from .line_moves import Phase, pieces_on_line, position_at, rest_to_rest, velocity_change
-from .motion import Leg, LegKind, Piece, first_root, hold
+from .motion import Leg, LegKind, Piece, first_root, hold, squared
 
 __all__ = ["KinematicMover", "DynamicMover"]
 
@@ -143,12 +143,10 @@ class DynamicMover:
         """Stop along the current line of motion as fast as the bounds allow (jerk: from the
         current acceleration, which lies on that line). Returns `(pieces, stop time, stop)`."""
         speed = math.hypot(w[0], w[1])
-        along = 0.0
-        if self.jerk is not None and acc is not None:
-            e = w / speed if speed > 0 else acc / max(math.hypot(acc[0], acc[1]), 1e-300)
-            along = float(acc @ e)
-        else:
-            e = w / speed if speed > 0 else np.zeros(2)
+        acc = None if self.jerk is None else acc  # without a jerk bound the acceleration may jump
+        size = 0.0 if acc is None else math.hypot(acc[0], acc[1])
+        e = w / speed if speed > 0 else (acc / size if size > 0 else np.zeros(2))
+        along = 0.0 if acc is None else float(acc @ e)
         if speed == 0.0 and along == 0.0:
             return [], t0, np.array(p, float)
         phases = velocity_change(speed, along, 0.0, self.speed, self.accel, self.jerk)
@@ -198,9 +196,7 @@ class DynamicMover:
             if cc <= rk * rk:
                 return s0
             # |ck - ve u s|^2 - (rk + v s + a s^2/2 + j s^3/6)^2, ascending powers of s
-            q = [rk, ph.v, 0.5 * ph.a, ph.j / 6.0]
-            sq = [sum(q[i] * q[k - i] for i in range(max(0, k - 3), min(k, 3) + 1)) for k in range(7)]
-            coeffs = [-x for x in sq]
+            coeffs = [-x for x in squared([rk, ph.v, 0.5 * ph.a, ph.j / 6.0])]
             coeffs[0] += cc
             coeffs[1] -= 2 * ve * cu
             coeffs[2] += ve * ve
