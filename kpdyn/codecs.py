@@ -23,6 +23,7 @@ from .errors import InvalidInputError
 from .kinematic.evader import EvaderCertificate
 from .kinematic.grid import CellGrid
 from .kinematic.safeset import SafeSetCertificate
+from .dynamic.ring import RingCertificate
 from .dynamic.safeset import DynamicSafeSetCertificate
 
 __all__ = ["register_certificate", "certificate_kind", "certificate_to_dict", "from_dict_for", "field", "brief",
@@ -254,3 +255,27 @@ def _dynamic_from_dict(data: dict) -> DynamicSafeSetCertificate:
 
 
 register_certificate("dynamic safe set", DynamicSafeSetCertificate, _dynamic_to_dict, _dynamic_from_dict)
+
+
+def _ring_to_dict(c: RingCertificate) -> dict:
+    return {"speed_ratio": c.speed_ratio, "capture_radius": c.capture_radius, "max_acceleration": c.max_acceleration,
+            "radii": list(c.radii), "lead": c.lead, "anchors": list(c.anchors), "theta_offset": c.theta_offset,
+            "cells": encode_array(np.asarray(c.cells, np.int32)), "targets": encode_array(np.asarray(c.targets, np.int8)),
+            "samples": c.samples, "tol": c.tol}
+
+
+def _ring_from_dict(data: dict) -> RingCertificate:
+    cells = np.asarray(decode_array(field(data, "cells", "an object")), np.int64)
+    targets = np.asarray(decode_array(field(data, "targets", "an object")), np.int64)
+    if cells.ndim != 2 or cells.shape[1:] != (5,) or targets.shape != (len(cells),):
+        raise InvalidInputError(f"cells must have shape (C, 5) and targets (C,), got {list(cells.shape)} and "
+                                f"{list(targets.shape)}")
+    return RingCertificate(
+        field(data, "speed_ratio", "a number"), field(data, "capture_radius", "a number"),
+        field(data, "max_acceleration", "a number"), tuple(float(x) for x in field(data, "radii", "a list")),
+        field(data, "lead", "a number"), tuple(int(s) for s in field(data, "anchors", "a list")),
+        field(data, "theta_offset", "an integer"), cells, targets, field(data, "samples", "an integer"),
+        field(data, "tol", "a number"))
+
+
+register_certificate("dynamic ring", RingCertificate, _ring_to_dict, _ring_from_dict)

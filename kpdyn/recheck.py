@@ -168,8 +168,22 @@ def _dynamic_safe_set(game: Game, certificate, limits) -> list[Check]:
                   f"{report.states_checked:,} safe states")]
 
 
-_NEEDS_LIMITS = {"dynamic safe set"}
+def _dynamic_ring(game: Game, certificate, limits) -> list[Check]:
+    from .dynamic.limits import Limits
+    from .dynamic.ring_check import check_ring_certificate
+
+    if limits is None:  # a bare certificate: check it against the acceleration it states
+        limits = Limits(certificate.max_acceleration)
+    report = check_ring_certificate(game, limits, certificate)
+    if not report.ok:
+        return [Check("evader certificate", False, f"ring certificate: {report.violations[0]}")]
+    return [Check("evader certificate", True, f"ring certificate re-checked in the game (k = {game.speed_ratio:.6g}, "
+                  f"r = {game.capture_radius:g}, a = {limits.max_acceleration:g}): {report.states_checked:,} cells")]
+
+
+_NEEDS_LIMITS = {"dynamic safe set", "dynamic ring"}
 register_check("dynamic safe set", _dynamic_safe_set)
+register_check("dynamic ring", _dynamic_ring)
 
 
 def recheck(document: Document) -> RecheckReport:

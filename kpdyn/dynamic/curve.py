@@ -26,7 +26,7 @@ from ..game import Game
 from ..layout import Layout
 from .checker import check_strategy
 from .limits import Limits
-from .safeset_check import check_dynamic_safe_set
+from .evader import check_dynamic_evader
 from .solve import critical_speed
 
 __all__ = ["SpeedCurve", "critical_speed_curve"]
@@ -116,8 +116,7 @@ def critical_speed_curve(layout: Layout, pursuers: int, accelerations, *, tol: f
         if low[i + 1] > low[i]:
             cert = brackets[i + 1].low_certificate
             game = Game(layout, pursuers, low[i + 1] * evader_speed, evader_speed, capture_radius, evader_waits)
-            if getattr(cert, "kind", "") != "dynamic safe set" or check_dynamic_safe_set(
-                    game, Limits(float(acc[i])), cert).ok:
+            if check_dynamic_evader(game, Limits(float(acc[i])), cert):
                 low[i] = low[i + 1]
                 brackets[i] = replace(brackets[i], low=low[i], low_certificate=cert)
     dimensionless = acc * layout.shortest_lane / evader_speed ** 2

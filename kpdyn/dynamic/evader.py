@@ -1,9 +1,11 @@
-"""Evader verdicts against acceleration-bounded pursuers: the position-velocity grid safe set.
+"""Evader verdicts against acceleration-bounded pursuers: ring certificates and the
+position-velocity grid safe set.
 
 The kinematic certificates stay valid in the dynamic game (bounded acceleration only weakens the
-pursuers); this module adds the dynamic grid for one pursuer, which can certify evader wins
-above the kinematic critical speed, where inertia alone saves the evader. `evader="auto"` tries
-it when inertia matters at all (`a L_min / v_e^2 <= INERTIA_LIMIT`), `"grid"` always (m = 1).
+pursuers); this module adds two for one pursuer, which can certify evader wins above the
+kinematic critical speed, where inertia alone saves the evader: the ring certificate
+(`ring.py`, seconds) first, then the grid (`safeset.py`, minutes). `evader="auto"` tries them
+when inertia matters at all (`a L_min / v_e^2 <= INERTIA_LIMIT`), `"grid"` always (m = 1).
 """
 
 from __future__ import annotations
@@ -13,10 +15,22 @@ from ..game import Game
 from ..validation import positive
 from ..kinematic.evader_verdict import MEMORY_LIMIT
 from .limits import Limits
+from .ring import ring_certificate
+from .ring_check import check_ring_certificate
 from .safeset import dynamic_safe_set, estimate_dynamic_bytes
 from .safeset_check import check_dynamic_safe_set
 
-__all__ = ["INERTIA_LIMIT", "default_cells", "dynamic_cell_sides", "uses_dynamic_grid", "dynamic_grid_certificate"]
+__all__ = ["INERTIA_LIMIT", "default_cells", "dynamic_cell_sides", "uses_dynamic_grid", "dynamic_grid_certificate",
+           "check_dynamic_evader"]
+
+_CHECKERS = {"dynamic safe set": check_dynamic_safe_set, "dynamic ring": check_ring_certificate}
+
+
+def check_dynamic_evader(game: Game, limits: Limits, certificate) -> bool:
+    """Whether a position-velocity evader certificate (ring or grid) re-checks in `game` at
+    `limits`; certificates of the kinematic game hold at every acceleration."""
+    check = _CHECKERS.get(getattr(certificate, "kind", ""))
+    return True if check is None else check(game, limits, certificate).ok
 
 INERTIA_LIMIT = 20.0  # a L_min / v_e^2 above which the dynamic grid is not tried in "auto"
 
@@ -49,23 +63,32 @@ def uses_dynamic_grid(evader: str, game: Game, limits: Limits) -> bool:
 
 def dynamic_grid_certificate(game: Game, limits: Limits, evader: str, *, cells=None,
                              memory_limit: float = MEMORY_LIMIT, progress=None):
-    """`(certificate or None, message)`: the dynamic grid safe set on `cells = (hx, hv)` (default
-    `default_cells`), re-checked by `check_dynamic_safe_set`. With `evader="auto"` a grid over
-    `memory_limit` gives None; `progress(sweep, changed)` is called after each sweep."""
+    """`(certificate or None, message)`: a ring certificate if there is one, else the dynamic grid
+    safe set on `cells = (hx, hv)` (default `default_cells`), each re-checked by its independent
+    checker. Cells given explicitly ask for the grid alone. With `evader="auto"` a grid over `memory_limit` gives None; `progress(sweep,
+    changed)` is called after each sweep of the grid."""
     if not uses_dynamic_grid(evader, game, limits):
         return None, ""
+    ring = ring_certificate(game, limits) if cells is None else None  # cells given: the grid they ask for
+    if ring is not None and ring.success:
+        report = check_ring_certificate(game, limits, ring.certificate)
+        if report.ok:
+            return ring.certificate, ring.message
+        ring_note = f"ring certificate failed its independent check: {report.violations[0]}; "
+    else:
+        ring_note = ""
     hx, hv = dynamic_cell_sides(cells) or default_cells(game)
     if evader == "auto" and estimate_dynamic_bytes(game, hx, hv) > memory_limit:
-        return None, "dynamic grid skipped: over the memory limit"
+        return None, ring_note + "dynamic grid skipped: over the memory limit"
     try:
         result = dynamic_safe_set(game, limits, hx=hx, hv=hv, memory_limit=memory_limit, progress=progress)
     except InvalidInputError:
         if evader == "grid":
             raise
-        return None, "dynamic grid not applicable"
+        return None, ring_note + "dynamic grid not applicable"
     if not result.success:
-        return None, "dynamic grid: " + result.message
+        return None, ring_note + "dynamic grid: " + result.message
     report = check_dynamic_safe_set(game, limits, result.certificate)
     if not report.ok:
-        return None, f"dynamic grid safe set failed its independent check: {report.violations[0]}"
+        return None, ring_note + f"dynamic grid safe set failed its independent check: {report.violations[0]}"
     return result.certificate, result.message

@@ -112,9 +112,10 @@ def solve(game: Game, limits: Limits, *, method: str = "general", tol: float = M
     The evader certificates (`evader`, `h`: see `kpdyn.kinematic.solve`) are the kinematic ones,
     valid here because bounded acceleration only weakens the pursuers. They are tried in the game
     itself only, never in a slower cruise game (an evader win there says nothing about this one).
-    The position-velocity grid (one pursuer) uses `dynamic_cells = (hx, hv)` (distance, distance
-    / time; default `kpdyn.dynamic.evader.default_cells`); finer cells certify more and cost about
-    `(1/hx)^2 (1/hv)^2`.
+    For one pursuer a ring certificate (`ring.py`, about a second) is tried first, then the
+    position-velocity grid on `dynamic_cells = (hx, hv)` (distance, distance / time; default
+    `kpdyn.dynamic.evader.default_cells`); finer cells certify more and cost about
+    `(1/hx)^2 (1/hv)^2`. Cells given explicitly ask for the grid alone.
 
     Repositions and close-ins *creep* (`model`): braking from their speed takes `creep` times
     the shortest pass time (None: they go at full speed, braking takes `v/a`). The speed, the
@@ -146,7 +147,7 @@ def solve(game: Game, limits: Limits, *, method: str = "general", tol: float = M
             cert, note = _timed(timings, "grid certificate", report, lambda: grid_certificate(
                 game, evader, h=h, progress=sweeps(report, "grid certificate")))
         if cert is None:
-            cert, note = _timed(timings, "dynamic grid certificate", report, lambda: dynamic_grid_certificate(
+            cert, note = _timed(timings, "dynamic evader certificate", report, lambda: dynamic_grid_certificate(
                 game, limits, evader, cells=cells, progress=sweeps(report, "dynamic grid certificate")))
         if cert is not None:
             return Solution(game, Outcome.EVADER, method, None, cert, None, cert.reason, timings, limits=limits)
@@ -168,7 +169,7 @@ def solve(game: Game, limits: Limits, *, method: str = "general", tol: float = M
             note = f"; the pursuers cruise at {cruise.pursuer_speed:.6g} (checked in that game)"
             return replace(sol, game=game, message=sol.message + note,
                            stats={**sol.stats, "cruise speed": cruise.pursuer_speed}, timings=timings)
-    cert, note = _timed(timings, "dynamic grid certificate", report, lambda: dynamic_grid_certificate(
+    cert, note = _timed(timings, "dynamic evader certificate", report, lambda: dynamic_grid_certificate(
         game, limits, evader, cells=cells, progress=sweeps(report, "dynamic grid certificate")))
     if cert is not None:
         return Solution(game, Outcome.EVADER, method, first.strategy, cert, first.check, cert.reason, timings,

@@ -251,7 +251,8 @@ def test_inertia_saves_the_evader_above_the_kinematic_critical_speed(certificate
     assert kpdyn.solve(game, evader="none").outcome == "pursuers"  # kinematically the pursuers win
     assert check_dynamic_safe_set(game, limits, cert).ok
     sol = kpdyn.solve(game, limits=limits, cruise_ladder=(1.0,))
-    assert sol.outcome == "evader" and sol.evader_certificate.kind == "dynamic safe set"
+    # the ring certificate, tried first, proves it too (given cells, the grid alone: the next test)
+    assert sol.outcome == "evader" and sol.evader_certificate.kind == "dynamic ring"
 
 
 def test_solve_takes_the_grid_cells_it_is_given(certificate, capsys):

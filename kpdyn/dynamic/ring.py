@@ -1,0 +1,350 @@
+"""Ring certificates: evader wins against one acceleration-bounded pursuer, from a circle per anchor.
+
+The evader rests at anchor `s` while the pursuer is farther than `rho_s > r` from `p_s` (it
+cannot capture from there). The first time the pursuer reaches the circle `|x - p_s| = rho_s`,
+whatever its velocity, the evader passes to the target its cell names. A cell is a box of
+states on the circle (an arc of angles times a square of velocities); it names a target `t`
+only if, from every state of the cell and for every pursuer motion,
+
+- the pass is never intercepted: at every `tau` in `[0, T]` the ball `b(tau)` is farther than
+  `r` from the outer reach `Disc(x + w tau, a tau^2/2)` intersected with `Disc(x, v tau)`;
+- the pursuer ends the pass outside the circle of `t`: the same outer reach at `T` misses the
+  open disc `Disc(p_t, rho_t)`.
+
+Then the evader is never caught (docs/evader-certificates.md, "the ring certificate"). Every test
+favours the pursuer: the arc lies in a disc of radius `2 rho sin(dtheta / 4)` about its midpoint,
+the velocity square in one of radius `hw sqrt 2` about its centre, both added to every reach, and
+the interception test holds on each of `samples` time intervals from its midpoint value and the
+exact speed of its terms, with `eps` to spare. The cells are the leaves of an octree per anchor
+(angle and both velocity axes halved together); cells outside the speed disc need no target.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..errors import InvalidInputError
+from ..game import Game
+from ..numerics import SAFE_SET_TOL
+from ..validation import count, require_game, require_limits
+from .limits import Limits, require_motion
+
+__all__ = ["RingCertificate", "RingResult", "ring_certificate", "cell_boxes", "lens_distance"]
+
+DEFAULT_FRACTIONS = (0.1, 0.13, 0.16, 0.2, 0.25, 0.3, 0.35, 0.4)  # rho / nearest-anchor distance
+DEFAULT_LEADS = (0.0, 0.05, 0.1, 0.2)  # lead / shortest pass time
+
+
+@dataclass(frozen=True, eq=False)
+class RingCertificate:
+    """The evader wins from every state with the ball resting at an anchor `s` of `anchors` and
+    one pursuer farther than `radii[s]` from `p_s`, at any velocity, against acceleration
+    `<= max_acceleration` and speed `<= speed_ratio * v_e` (Euclidean; a jerk bound only weakens
+    the pursuer). `cells (C, 5)`: `(anchor, level, i, j, k)`, the angle interval
+    `2 pi [i, i + 1) / 2^(level + theta_offset)` and velocity square `[-V, V]^2` cut into
+    `2^level` per axis at `(j, k)`, `V = speed_ratio * v_e`; `targets (C,)`: where the evader passes."""
+
+    speed_ratio: float
+    capture_radius: float
+    max_acceleration: float
+    radii: tuple[float, ...]
+    lead: float
+    anchors: tuple[int, ...]
+    theta_offset: int
+    cells: np.ndarray
+    targets: np.ndarray
+    samples: int
+    tol: float
+    pursuers: int = 1
+    evader_waits: bool = True
+    kind: str = "dynamic ring"
+
+    @property
+    def speed_bound(self) -> float:
+        return self.speed_ratio
+
+    @property
+    def reason(self) -> str:
+        rho = sorted({round(self.radii[s], 6) for s in self.anchors})
+        return (f"ring certificate (a = {self.max_acceleration:g}): the evader waits while the pursuer is farther "
+                f"than {', '.join(f'{x:g}' for x in rho)} from its anchor and passes when it reaches that circle "
+                f"({len(self.cells):,} cells), at anchors {list(self.anchors)}, for every k <= "
+                f"{self.speed_ratio:.6g} and acceleration <= {self.max_acceleration:g}")
+
+
+@dataclass(frozen=True)
+class RingResult:
+    """Outcome of `ring_certificate`: `certificate` is set iff `success`."""
+
+    success: bool
+    message: str
+    certificate: RingCertificate | None
+    timings: dict = field(default_factory=dict)
+
+
+def cell_boxes(cells: np.ndarray, theta_offset: int, V: float):
+    """`(theta_lo, theta_hi, w_lo (C, 2), hw)` of octree cells: angles (rad), the velocity square's
+    lower corner and half side (distance / time)."""
+    cells = np.asarray(cells, np.int64).reshape(-1, 5)
+    level = cells[:, 1]
+    dtheta = 2 * np.pi / 2.0 ** (level + theta_offset)
+    side = 2 * V / 2.0 ** level
+    w_lo = -V + side[:, None] * cells[:, 3:5]
+    return dtheta * cells[:, 2], dtheta * (cells[:, 2] + 1), w_lo, side / 2
+
+
+def _norm(z):
+    return np.hypot(z[..., 0], z[..., 1])
+
+
+def lens_distance(q, c1, r1, c2, r2) -> np.ndarray:
+    """Distance (vectorised over a leading axis) from points `q` to `Disc(c1, r1) & Disc(c2, r2)`,
+    `inf` where that lens is empty: the projection onto one disc if it lies in the other, else the
+    nearer crossing point of the two circles."""
+    q, c1, c2 = (np.broadcast_to(np.asarray(z, float), np.broadcast_shapes(np.shape(q), np.shape(c1), np.shape(c2)))
+                 for z in (q, c1, c2))
+    r1, r2 = np.asarray(r1, float), np.asarray(r2, float)
+    gap = c2 - c1
+    d12 = np.hypot(gap[..., 0], gap[..., 1])
+    safe_d = np.where(d12 > 0, d12, 1.0)
+
+    def project(c, rad):
+        d = q - c
+        n = np.hypot(d[..., 0], d[..., 1])
+        scale = np.where(n > rad, rad / np.where(n > 0, n, 1.0), 1.0)
+        return c + d * scale[..., None]
+
+    p1, p2 = project(c1, r1), project(c2, r2)
+    slack = 1e-12 * (1.0 + np.maximum(r1, r2))
+    in2 = _norm(p1 - c2) <= r2 + slack
+    in1 = _norm(p2 - c1) <= r1 + slack
+    along = (d12 ** 2 + r1 ** 2 - r2 ** 2) / (2 * safe_d)
+    height = np.sqrt(np.maximum(r1 ** 2 - along ** 2, 0.0))
+    u = gap / safe_d[..., None]
+    mid = c1 + u * along[..., None]
+    perp = np.stack([-u[..., 1], u[..., 0]], -1) * height[..., None]
+    crossing = np.minimum(_norm(q - mid - perp),
+                          _norm(q - mid + perp))
+    out = np.where(in2, _norm(q - p1),
+                   np.where(in1, _norm(q - p2), crossing))
+    return np.where(d12 > r1 + r2, np.inf, out)
+
+
+class _Tester:
+    """The cell test of one game and set of radii, vectorised over cells of one anchor."""
+
+    def __init__(self, game: Game, limits: Limits, radii, lead: float, anchors, theta_offset: int, samples: int,
+                 eps: float):
+        self.p, self.lead = game.layout.anchors, lead
+        self.ve, self.v, self.r = game.evader_speed, game.pursuer_speed, game.capture_radius
+        self.a = limits.max_acceleration
+        self.radii, self.anchors = radii, anchors
+        self.theta_offset, self.samples, self.eps = theta_offset, samples, eps
+
+    def geometry(self, s: int, cells: np.ndarray):
+        """Arc midpoints `x_c`, their blur `dx`, velocity centres `w_c` and blur `dw`; and which
+        cells meet the speed disc."""
+        lo, hi, w_lo, hw = cell_boxes(cells, self.theta_offset, self.v)
+        mid = 0.5 * (lo + hi)
+        rho, g = self.radii[s], self.lead
+        wc = w_lo + hw[:, None]
+        dw = hw * math.sqrt(2.0)
+        # x + g w lies on the arc, so x lies on the arc moved by -g w
+        xc = self.p[s] + rho * np.stack([np.cos(mid), np.sin(mid)], -1) - g * wc
+        dx = 2 * rho * np.sin(np.minimum((hi - lo) / 4, np.pi / 2)) + g * dw
+        gap = np.maximum(np.abs(wc) - hw[:, None], 0.0)
+        meets = np.hypot(gap[:, 0], gap[:, 1]) <= self.v
+        return xc, dx, wc, dw, meets
+
+    def lane_ok(self, s: int, t: int, xc, dx, wc, dw) -> np.ndarray:
+        """Which cells may pass `s -> t`: free at every time interval and outside `rho_t` on arrival."""
+        p, ve, v, a, r, eps = self.p, self.ve, self.v, self.a, self.r, self.eps
+        length = float(np.linalg.norm(p[t] - p[s]))
+        T = length / ve
+        ball_v = (p[t] - p[s]) / length * ve
+        # arrival first (cheap): x(T) + g w(T) lies in the lens of Disc(x + (T + g) w, a (T^2 / 2 + g T))
+        # and Disc(x, v (T + g)); it must miss Disc(p_t, rho_t)
+        g = self.lead
+        ok = lens_distance(p[t], xc + wc * (T + g), dx + dw * (T + g) + a * T * (0.5 * T + g), xc,
+                           dx + v * (T + g)) > self.radii[t] + eps
+        n = self.samples
+        half = 0.5 * T / n
+        tau = (2 * np.arange(n) + 1) * half
+        end = tau + half
+        rel_speed = _norm(ball_v - wc)
+        rows = np.flatnonzero(ok)
+        for chunk in np.array_split(rows, max(1, len(rows) * n // 2 ** 20)):
+            bx = (p[s] - xc[chunk])[:, None, :] + ball_v * tau[:, None]  # ball minus arc midpoint
+            drift = bx - wc[chunk, None, :] * tau[:, None]
+            f1 = _norm(drift) - rel_speed[chunk, None] * half - (dx[chunk, None] + dw[chunk, None] * end
+                                                                 + 0.5 * a * end * end)
+            f2 = _norm(bx) - ve * half - (dx[chunk, None] + v * end)
+            ok[chunk] = (np.maximum(f1, f2) > r + eps).all(axis=1)
+        return ok
+
+    def targets(self, s: int, cells: np.ndarray):
+        """`(target or -1, meets the speed disc)` per cell."""
+        xc, dx, wc, dw, meets = self.geometry(s, cells)
+        out = np.full(len(cells), -1, np.int64)
+        for t in self.anchors:
+            if t == s:
+                continue
+            todo = np.flatnonzero(meets & (out < 0))
+            if not len(todo):
+                break
+            ok = self.lane_ok(s, t, xc[todo], dx[todo], wc[todo], dw[todo])
+            out[todo[ok]] = t
+        return out, meets
+
+
+def _level_cells(s: int, level: int, theta_offset: int) -> np.ndarray:
+    """Every cell of `level` at anchor `s`."""
+    nw = 2 ** level
+    grid = np.stack(np.meshgrid(np.arange(nw * 2 ** theta_offset), np.arange(nw), np.arange(nw), indexing="ij"),
+                    -1).reshape(-1, 3)
+    return np.column_stack([np.full(len(grid), s), np.full(len(grid), level), grid])
+
+
+def _children(cells: np.ndarray) -> np.ndarray:
+    s, level, i, j, k = cells.T
+    bits = np.array([(a, b, c) for a in (0, 1) for b in (0, 1) for c in (0, 1)])
+    out = np.empty((len(cells), 8, 5), np.int64)
+    out[:, :, 0] = s[:, None]
+    out[:, :, 1] = level[:, None] + 1
+    out[:, :, 2] = 2 * i[:, None] + bits[:, 0]
+    out[:, :, 3] = 2 * j[:, None] + bits[:, 1]
+    out[:, :, 4] = 2 * k[:, None] + bits[:, 2]
+    return out.reshape(-1, 5)
+
+
+def _refine(tester: _Tester, s: int, start_level: int, max_level: int, max_cells: int):
+    """Leaves and targets covering anchor `s`'s circle, or `(None, message)`."""
+    todo = _level_cells(s, start_level, tester.theta_offset)
+    leaves, targets, total = [], [], 0
+    while len(todo):
+        tgt, meets = tester.targets(s, todo)
+        keep = meets & (tgt >= 0)
+        leaves.append(todo[keep])
+        targets.append(tgt[keep])
+        total += int(keep.sum())
+        failed = todo[meets & (tgt < 0)]
+        if not len(failed):
+            break
+        hopeless = ~_centres_pass(tester, s, failed)
+        if hopeless.any():  # a centre with no pass, as a point, fails every cell holding it
+            failed = failed[hopeless]
+        if hopeless.any() or failed[0, 1] >= max_level:
+            lo, hi, w_lo, hw = cell_boxes(failed[:1], tester.theta_offset, tester.v)
+            w = w_lo[0] + hw[0]
+            where = "even as a point" if hopeless.any() else f"at the finest cells (level {max_level})"
+            return None, (f"anchor {s}: no pass from the states at angle {math.degrees(0.5 * (lo[0] + hi[0])):.1f} deg, "
+                          f"velocity ({w[0]:.3g}, {w[1]:.3g}) {where}")
+        todo = _children(failed)
+        if total + len(todo) > max_cells:
+            return None, f"anchor {s}: more than max_cells = {max_cells:,} cells"
+    return np.concatenate(leaves), np.concatenate(targets)
+
+
+def _centres_pass(tester: _Tester, s: int, cells: np.ndarray) -> np.ndarray:
+    """Per cell: its centre state, as a point, has a target (or lies outside the speed disc).
+    Necessary for the cell to have one."""
+    xc, _, wc, _, _ = tester.geometry(s, cells)
+    found = np.hypot(wc[:, 0], wc[:, 1]) > tester.v
+    zero = np.zeros(len(xc))
+    for t in tester.anchors:
+        if t != s:
+            todo = np.flatnonzero(~found)
+            found[todo[tester.lane_ok(s, t, xc[todo], zero[todo], wc[todo], zero[todo])]] = True
+    return found
+
+
+def _points_pass(tester: _Tester, s: int, level: int) -> bool:
+    """A quick necessary test: every cell centre of `level`, as a point, has a target."""
+    return bool(_centres_pass(tester, s, _level_cells(s, level, tester.theta_offset)).all())
+
+
+def ring_certificate(game: Game, limits: Limits, *, radii=None, lead: float | None = None,
+                     fractions=DEFAULT_FRACTIONS, leads=DEFAULT_LEADS, samples: int = 256, theta_offset: int = 2,
+                     max_level: int = 7, max_cells: int = 2_000_000, tol: float = SAFE_SET_TOL,
+                     progress=None) -> RingResult:
+    """A ring certificate for one double-integrator pursuer, or the reason there is none.
+
+    `radii`: one radius per anchor (distance) and `lead` (time), or None to try `rho_s = f d_s`
+    for each `f` of `fractions` (`d_s` the distance from `p_s` to its nearest anchor) with each
+    lead `g T_min` of `leads` (`T_min` the shortest pass time). Each needs `rho_s > r + lead v`.
+    For each, anchors whose circle has a state with no pass are dropped until the rest close.
+    `samples` time intervals per pass, cells refined to `max_level` (`2^(max_level + theta_offset)`
+    arcs, `2^max_level` velocity cells per axis). `progress(message)` is called per trial.
+    """
+    require_game(game)
+    require_limits(limits)
+    if game.pursuers != 1:
+        raise InvalidInputError(f"pursuers must be 1 for a ring certificate, got {game.pursuers}")
+    require_motion(limits, jerk=True, box=False, what="the ring certificate")
+    count("samples", samples, 8)
+    count("max_level", max_level, 1)
+    count("theta_offset", theta_offset, 0)
+    count("max_cells", max_cells, 1)
+    start = time.perf_counter()
+    n, p, r, v = game.layout.n, game.layout.anchors, game.capture_radius, game.pursuer_speed
+    eps = tol * game.layout.scale
+    if not game.evader_waits:
+        return RingResult(False, "the ring certificate needs an evader that may wait", None)
+    nearest = np.array([min(np.linalg.norm(p[s] - p[t]) for t in range(n) if t != s) for s in range(n)])
+    if (radii is None) != (lead is None):
+        raise InvalidInputError("give radii and lead together, or neither")
+    if radii is not None:
+        radii = np.asarray(radii, float)
+        if radii.shape != (n,) or not np.all(np.isfinite(radii)):
+            raise InvalidInputError(f"radii must be {n} finite numbers, got {radii!r}")
+        lead = float(lead)
+        if not (math.isfinite(lead) and lead >= 0):
+            raise InvalidInputError(f"lead must be a finite number >= 0 (time), got {lead!r}")
+        low = r + lead * v + eps
+        bad = np.flatnonzero((radii <= low) | (radii >= nearest / 2))
+        if len(bad):
+            raise InvalidInputError(f"radii[{bad[0]}] = {radii[bad[0]]:g} must lie between r + lead v = {low:g} and "
+                                    f"half the distance to the nearest anchor ({nearest[bad[0]] / 2:g})")
+        trials = [(radii, lead)]
+    else:
+        t_min = game.layout.shortest_lane / game.evader_speed
+        trials = [(f * nearest, g * t_min) for g in leads for f in fractions
+                  if f < 0.5 and np.all(f * nearest > r + g * t_min * v + eps)]
+        if not trials:
+            return RingResult(False, f"no radius fraction of {fractions} lies above the capture radius {r:g}", None)
+    messages = []
+    for rho, g in trials:
+        anchors = list(range(n))
+        while anchors:
+            tester = _Tester(game, limits, tuple(float(x) for x in rho), g, tuple(anchors), theta_offset, samples, eps)
+            failing = [s for s in anchors if not _points_pass(tester, s, 2)]
+            if failing:
+                anchors = [s for s in anchors if s not in failing]
+                continue
+            found, dropped = [], None
+            for s in anchors:
+                leaves, tgt = _refine(tester, s, 2, max_level, max_cells)
+                if leaves is None:
+                    dropped, messages = s, messages + [tgt]
+                    break
+                found.append((leaves, tgt))
+            if dropped is None:
+                break
+            anchors.remove(dropped)
+        if progress is not None:
+            progress(f"rho = {', '.join(f'{x:.4g}' for x in sorted(set(np.round(rho, 6))))}, lead {g:.4g}: "
+                     f"{'closed at anchors ' + str(anchors) if anchors else 'no anchor closes'}")
+        if anchors:
+            cells = np.concatenate([c for c, _ in found])
+            targets = np.concatenate([t for _, t in found])
+            cert = RingCertificate(game.speed_ratio, r, limits.max_acceleration, tuple(float(x) for x in rho), float(g),
+                                   tuple(anchors), theta_offset, cells, targets, int(samples), tol,
+                                   evader_waits=game.evader_waits)
+            return RingResult(True, cert.reason, cert, {"total": time.perf_counter() - start})
+    why = messages[-1] if messages else "some state on every circle has no pass, even as a point"
+    return RingResult(False, f"no ring certificate for the radii tried ({len(trials)}): {why}", None,
+                      {"total": time.perf_counter() - start})

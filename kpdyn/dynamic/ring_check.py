@@ -1,0 +1,222 @@
+"""Independent re-check of a ring certificate (`kpdyn.dynamic.ring`), with its own formulas.
+
+It verifies that the cells of each anchor cover its circle times the speed disc (an octree walk
+from the roots), that every radius exceeds the capture radius, and for every cell the two claims
+on its named pass, for a state set enclosing the cell (with lead `g`, `x + g w` on the arc: the
+arc in the disc of radius `2 rho sin(dtheta / 4)` about its midpoint, the velocity square in the
+disc of radius `hw sqrt 2`, so `x` within `dx = 2 rho sin(dtheta / 4) + g hw sqrt 2` of
+`x_c = midpoint - g w_c`):
+
+- never intercepted: `F(tau) = max(q1, q2)` stays positive on `[0, T]`, with
+  `q1 = |b - x_c - w_c tau|^2 - (r + eps + dx + dw tau + a tau^2/2)^2` and
+  `q2 = |b - x_c|^2 - (r + eps + dx + v tau)^2`. Its minimum lies at `0`, `T`, a stationary point
+  of `q1` (a cubic) or `q2` (linear), or where `q1 = q2` (a quartic): every real part of those
+  roots in `[0, T]` is a candidate (batched companion-matrix eigenvalues), and so are 65 evenly
+  spaced times;
+- outside the next circle on arrival: the three discs `Disc(p_t, rho_t + eps)`,
+  `Disc(x_c + w_c (T + g), dx + dw (T + g) + a (T^2/2 + g T))` and `Disc(x_c, dx + v (T + g))`
+  (both hold `x(T) + g w(T)`) have no common point. Three
+  discs meet iff one of their centres or one of the crossing points of two of their circles lies
+  in all three (the boundary of a non-empty intersection has a vertex, or is one whole circle).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..game import Game
+from ..kinematic.safeset_check import SafeSetCheck
+from ..numerics import ROUND_OFF, SAFE_SET_TOL
+from .limits import unsupported_motion
+
+__all__ = ["check_ring_certificate", "min_pass_clearance", "discs_meet"]
+
+
+def _poly_mul(p, q):
+    """Products of polynomials with coefficients in increasing degree along the last axis."""
+    out = np.zeros(p.shape[:-1] + (p.shape[-1] + q.shape[-1] - 1,))
+    for i in range(p.shape[-1]):
+        out[..., i:i + q.shape[-1]] += p[..., i:i + 1] * q
+    return out
+
+
+def _poly_eval(c, t):
+    """Values at `t (N, K)` of polynomials `c (N, deg + 1)` (increasing degree), by Horner."""
+    out = np.zeros(t.shape)
+    for i in range(c.shape[-1] - 1, -1, -1):
+        out = out * t + c[..., i:i + 1]
+    return out
+
+
+def _real_roots(c) -> np.ndarray:
+    """Real parts of all roots `(N, deg)` of polynomials `c (N, deg + 1)` (increasing degree, the
+    leading coefficient nonzero), from the eigenvalues of their companion matrices."""
+    deg = c.shape[-1] - 1
+    comp = np.zeros(c.shape[:-1] + (deg, deg))
+    comp[..., 1:, :-1] = np.eye(deg - 1)
+    comp[..., :, -1] = -c[..., :-1] / c[..., -1:]
+    return np.linalg.eigvals(comp).real
+
+
+def min_pass_clearance(rel0, ball_v, wc, dx, dw, T: float, a: float, v: float, radius: float) -> np.ndarray:
+    """`min over tau in [0, T] of max(q1, q2)` per row (see the module docstring), for ball minus
+    centre offsets `rel0 (N, 2)` at `tau = 0`, ball velocity `ball_v (2,)`, velocity centres
+    `wc (N, 2)`, blurs `dx, dw (N,)` and `radius = r + eps`. Positive: never intercepted."""
+    rel0, wc = np.asarray(rel0, float), np.asarray(wc, float)
+    N = len(rel0)
+    d1 = ball_v[None, :] - wc  # q1: |rel0 + d1 tau|^2 - R1(tau)^2
+    sq1 = np.stack([(rel0 ** 2).sum(1), 2 * (rel0 * d1).sum(1), (d1 ** 2).sum(1)], -1)
+    R1 = np.stack([radius + dx, dw, np.full(N, 0.5 * a)], -1)
+    q1 = np.zeros((N, 5))
+    q1[:, :3] += sq1
+    q1 -= _poly_mul(R1, R1)
+    d2 = np.broadcast_to(ball_v, (N, 2))
+    sq2 = np.stack([(rel0 ** 2).sum(1), 2 * (rel0 * d2).sum(1), (d2 ** 2).sum(1)], -1)
+    R2 = np.stack([radius + dx, np.full(N, v)], -1)
+    q2 = np.zeros((N, 5))
+    q2[:, :3] += sq2 - _poly_mul(R2, R2)
+    diff = q1 - q2  # leading coefficient -a^2/4
+    deriv1 = q1[:, 1:] * np.arange(1, 5)  # cubic, leading -a^2
+    stationary2 = -q2[:, 1:2] / np.where(q2[:, 2:3] != 0, 2 * q2[:, 2:3], 1.0)  # q2' = 0
+    candidates = np.concatenate([_real_roots(diff), _real_roots(deriv1), stationary2,
+                                 np.broadcast_to(np.linspace(0.0, T, 65), (N, 65))], axis=1)
+    candidates = np.clip(candidates, 0.0, T)
+    return np.maximum(_poly_eval(q1, candidates), _poly_eval(q2, candidates)).min(axis=1)
+
+
+def discs_meet(centres, radii, slack: float) -> np.ndarray:
+    """Whether three discs have a common point, per row of `centres (N, 3, 2)`, `radii (N, 3)`,
+    each disc grown by `slack` plus a round-off of `1e-12 (1 + |centre| + radius)` for the
+    membership tests (a crossing point lies on two circles, so an exact test would miss it)."""
+    centres, radii = np.asarray(centres, float), np.asarray(radii, float)
+    slack = slack + 1e-12 * (1.0 + np.abs(centres).max(axis=(1, 2)) + radii.max(axis=1))
+    points = [centres[:, i] for i in range(3)]
+    for i, j in ((0, 1), (0, 2), (1, 2)):
+        gap = centres[:, j] - centres[:, i]
+        d = np.hypot(gap[:, 0], gap[:, 1])
+        safe = np.where(d > 0, d, 1.0)
+        along = (d * d + radii[:, i] ** 2 - radii[:, j] ** 2) / (2 * safe)
+        h = np.sqrt(np.maximum(radii[:, i] ** 2 - along ** 2, 0.0))
+        u = gap / safe[:, None]
+        base = centres[:, i] + u * along[:, None]
+        normal = np.stack([-u[:, 1], u[:, 0]], -1) * h[:, None]
+        points += [base + normal, base - normal]
+    meet = np.zeros(len(centres), bool)
+    for q in points:
+        inside = np.ones(len(centres), bool)
+        for i in range(3):
+            inside &= np.hypot(*(q - centres[:, i]).T) <= radii[:, i] + slack
+        meet |= inside
+    return meet
+
+
+def _covered(leaves: set, level: int, i: int, j: int, k: int, V: float, v: float, deepest: int) -> bool:
+    """Is octree node `(level, i, j, k)` a leaf, outside the speed disc, or covered by its children?"""
+    if (level, i, j, k) in leaves:
+        return True
+    side = 2 * V / 2 ** level
+    lo = np.array([-V + side * j, -V + side * k])
+    gap = np.maximum(np.maximum(lo, -lo - side), 0.0)  # distance from 0 to the square, per axis
+    if math.hypot(gap[0], gap[1]) > v:
+        return True
+    if level >= deepest:
+        return False
+    return all(_covered(leaves, level + 1, 2 * i + di, 2 * j + dj, 2 * k + dk, V, v, deepest)
+               for di in (0, 1) for dj in (0, 1) for dk in (0, 1))
+
+
+def check_ring_certificate(game: Game, limits, certificate, *, tol: float = SAFE_SET_TOL,
+                           max_reports: int = 10) -> SafeSetCheck:
+    """Re-verify a `RingCertificate` in `game` against one pursuer bounded by `limits`."""
+    cert, found = certificate, []
+
+    def report(message):
+        if len(found) < max_reports:
+            found.append(message)
+
+    n, p = game.layout.n, game.layout.anchors
+    a, v, r, ve = limits.max_acceleration, game.pursuer_speed, game.capture_radius, game.evader_speed
+    eps = tol * game.layout.scale
+    V = cert.speed_ratio * ve
+    if game.pursuers != 1:
+        report(f"the ring certificate is for one pursuer, the game has {game.pursuers}")
+    motion = unsupported_motion(limits, jerk=True, box=False, what="the ring certificate")
+    if motion is not None:
+        report(motion)
+    if not game.evader_waits:
+        report("the ring certificate's evader waits, the game's must pass at once")
+    if v > V * (1 + ROUND_OFF):
+        report(f"the cells cover speeds up to {V:.9g}, the pursuer's speed is {v:.9g}")
+    cells, targets = np.asarray(cert.cells), np.asarray(cert.targets)
+    radii = np.asarray(cert.radii, float)
+    anchors = sorted(set(int(s) for s in cert.anchors))
+    if radii.shape != (n,) or cells.ndim != 2 or cells.shape[1:] != (5,) or targets.shape != (len(cells),):
+        report(f"radii must have {n} entries, cells shape (C, 5) and targets (C,)")
+    elif not anchors or any(s < 0 or s >= n for s in anchors):
+        report(f"anchors must be a non-empty set of anchors of 0..{n - 1}, got {list(cert.anchors)}")
+    if found:
+        return SafeSetCheck(False, tuple(found), 0)
+    g = float(cert.lead)
+    if not (math.isfinite(g) and g >= 0):
+        report(f"the lead must be a finite time >= 0, got {cert.lead!r}")
+        return SafeSetCheck(False, tuple(found), 0)
+    for s in anchors:  # a waiting pursuer is farther than rho - g v > r from the ball
+        if not radii[s] - g * v > r + eps:
+            report(f"radius {radii[s]:.9g} at anchor {s} is not above r + lead v = {r + g * v:.9g}")
+    off = int(cert.theta_offset)
+    level = cells[:, 1]
+    if (level < 0).any() or (cells[:, 2] < 0).any() or (cells[:, 2] >= 2 ** (level + off)).any() or \
+            (cells[:, 3:] < 0).any() or (cells[:, 3:] >= 2 ** level[:, None]).any():
+        report("a cell index is out of range for its level")
+    if not np.isin(cells[:, 0], anchors).all() or not np.isin(targets, anchors).all() or (targets == cells[:, 0]).any():
+        report("every cell must be at an anchor of the certificate and pass to another of them")
+    if found:
+        return SafeSetCheck(False, tuple(found), 0)
+    deepest = int(level.max()) if len(level) else 0
+    for s in anchors:
+        mine = cells[cells[:, 0] == s]
+        leaves = set(map(tuple, mine[:, 1:].tolist()))
+        gaps = [i for i in range(2 ** off) if not _covered(leaves, 0, i, 0, 0, V, v, deepest)]
+        if gaps:
+            report(f"anchor {s}: the cells do not cover the circle's states at angles "
+                   f"[{360 * gaps[0] / 2 ** off:g}, {360 * (gaps[0] + 1) / 2 ** off:g}) deg")
+    if found:
+        return SafeSetCheck(False, tuple(found), 0)
+    # the cells' enclosing state discs
+    dtheta = 2 * np.pi / 2.0 ** (level + off)
+    mid = dtheta * (cells[:, 2] + 0.5)
+    rho = radii[cells[:, 0]]
+    side = 2 * V / 2.0 ** level
+    wc = -V + side[:, None] * (cells[:, 3:] + 0.5)
+    dw = side / 2 * math.sqrt(2.0)
+    # the cell holds the states with x + g w on its arc and w in its square
+    xc = p[cells[:, 0]] + rho[:, None] * np.stack([np.cos(mid), np.sin(mid)], -1) - g * wc
+    dx = 2 * rho * np.sin(np.minimum(dtheta / 4, np.pi / 2)) + g * dw
+    checked = 0
+    for s in anchors:
+        for t in anchors:
+            rows = np.flatnonzero((cells[:, 0] == s) & (targets == t))
+            if not len(rows):
+                continue
+            checked += len(rows)
+            length = float(np.linalg.norm(p[t] - p[s]))
+            T = length / ve
+            ball_v = (p[t] - p[s]) / T
+            for chunk in np.array_split(rows, max(1, len(rows) // 20000)):
+                clear = min_pass_clearance(p[s] - xc[chunk], ball_v, wc[chunk], dx[chunk], dw[chunk], T, a, v, r + eps)
+                bad = chunk[clear <= 0]
+                if len(bad):
+                    report(f"anchor {s}, cell {cells[bad[0]].tolist()}: the pass to {t} may be intercepted")
+                # y = x(T) + g w(T) = x + (T + g) w + int_0^T (T + g - s) u(s) ds, and |x(T) - x| <= v T,
+                # |w(T)| <= v
+                centres = np.stack([np.broadcast_to(p[t], (len(chunk), 2)), xc[chunk] + wc[chunk] * (T + g),
+                                    xc[chunk]], 1)
+                rad = np.stack([np.full(len(chunk), radii[t] + eps),
+                                dx[chunk] + dw[chunk] * (T + g) + a * (0.5 * T * T + g * T), dx[chunk] + v * (T + g)], 1)
+                late = chunk[discs_meet(centres, rad, 1e-12 * game.layout.scale)]
+                if len(late):
+                    report(f"anchor {s}, cell {cells[late[0]].tolist()}: the pursuer may end the pass to {t} "
+                           f"within {radii[t]:.6g} of it")
+    return SafeSetCheck(not found, tuple(found), checked)

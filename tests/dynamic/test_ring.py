@@ -1,0 +1,200 @@
+"""Ring certificates: the geometry against brute force, the solver against its independent checker
+and against simulated double-integrator pursuers, refusals, and the round trip through a file."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+import kpdyn
+from kpdyn.dynamic import Limits
+from kpdyn.dynamic.evader import check_dynamic_evader, dynamic_grid_certificate
+from kpdyn.dynamic.ring import cell_boxes, lens_distance, ring_certificate
+from kpdyn.dynamic.ring_check import check_ring_certificate, discs_meet, min_pass_clearance
+from kpdyn.errors import InvalidInputError
+from kpdyn.persistence import read
+from kpdyn.recheck import recheck
+
+
+def _square(k, r=0.05, waits=True):
+    return kpdyn.Game(kpdyn.regular_polygon(4), pursuers=1, pursuer_speed=k, capture_radius=r, evader_waits=waits)
+
+
+@pytest.fixture(scope="module")
+def square_a1():
+    """The square at k = 0.8, a = 1: a ring certificate (the grid's best there is 0.7)."""
+    game = _square(0.8)
+    result = ring_certificate(game, Limits(1.0))
+    assert result.success, result.message
+    return game, result.certificate
+
+
+@pytest.fixture(scope="module")
+def square_a2_lead():
+    """The square at k = 0.74, a = 2 needs a positive lead."""
+    game = _square(0.74)
+    result = ring_certificate(game, Limits(2.0), leads=(0.05,))
+    assert result.success, result.message
+    assert result.certificate.lead > 0
+    return game, result.certificate
+
+
+def test_lens_distance_matches_sampled_lens():
+    rng = np.random.default_rng(3)
+    for _ in range(60):
+        c1, c2, q = rng.normal(size=(3, 2))
+        r1, r2 = rng.uniform(0.2, 1.5, 2)
+        d = lens_distance(q[None], c1[None], np.array([r1]), c2[None], np.array([r2]))[0]
+        # the lens sampled on a polar grid about c1 (spacing below 4e-3 radially, 3.2e-3 around)
+        rad, ang = np.meshgrid(np.linspace(0, r1, 400), np.linspace(0, 2 * np.pi, 3000), indexing="ij")
+        pts = c1 + np.stack([rad * np.cos(ang), rad * np.sin(ang)], -1).reshape(-1, 2)
+        pts = pts[np.hypot(*(pts - c2).T) <= r2]
+        if not len(pts):
+            assert d == np.inf or math.dist(c1, c2) > r1 + r2 - 1e-2
+            continue
+        brute = np.hypot(*(pts - q).T).min()
+        assert d <= brute + 1e-9  # never above a point of the lens
+        assert d >= brute - 5e-3  # the grid's resolution (half its diagonal)
+
+
+def test_discs_meet_agrees_with_lens_distance():
+    rng = np.random.default_rng(4)
+    centres = 0.6 * rng.normal(size=(4000, 3, 2))
+    radii = rng.uniform(0.1, 1.2, (4000, 3))
+    meet = discs_meet(centres, radii, 0.0)
+    d = lens_distance(centres[:, 0], centres[:, 1], radii[:, 1], centres[:, 2], radii[:, 2])
+    clear = np.abs(d - radii[:, 0]) > 1e-6  # away from tangency
+    assert clear.mean() > 0.99 and 0.1 < meet.mean() < 0.9
+    assert np.array_equal(meet[clear], (d <= radii[:, 0])[clear])
+
+
+def test_min_pass_clearance_matches_dense_sampling():
+    rng = np.random.default_rng(5)
+    N, T, a, v = 150, 1.4, 1.3, 0.9
+    rel0, wc = rng.normal(size=(N, 2)) * 0.4, rng.normal(size=(N, 2)) * 0.5
+    ball_v = np.array([0.8, -0.6])
+    dx, dw = rng.uniform(0, 0.05, N), rng.uniform(0, 0.05, N)
+    got = min_pass_clearance(rel0, ball_v, wc, dx, dw, T, a, v, 0.05)
+    tau = np.linspace(0, T, 50001)
+    rel = rel0[:, None, :] + (ball_v[None, None, :] - wc[:, None, :]) * tau[None, :, None]
+    q1 = (rel ** 2).sum(-1) - (0.05 + dx[:, None] + dw[:, None] * tau + 0.5 * a * tau ** 2) ** 2
+    rel2 = rel0[:, None, :] + ball_v[None, None, :] * tau[None, :, None]
+    q2 = (rel2 ** 2).sum(-1) - (0.05 + dx[:, None] + v * tau) ** 2
+    brute = np.maximum(q1, q2).min(axis=1)
+    assert np.all(got <= brute + 1e-9)  # attained at a candidate time
+    assert np.all(got >= brute - 1e-3)  # the sampling's resolution (slopes below 20, times 1.4e-5 / 2)
+    assert (got < 0).any() and (got > 0).any()
+
+
+def test_solver_certificates_pass_the_checker(square_a1, square_a2_lead):
+    for game, cert in (square_a1, square_a2_lead):
+        a = cert.max_acceleration
+        report = check_ring_certificate(game, Limits(a), cert)
+        assert report.ok, report.violations
+        assert report.states_checked == len(cert.cells)
+        # monotone: it holds for a slower, weaker pursuer, and never for a faster one
+        assert check_ring_certificate(game.with_speed(0.9 * game.pursuer_speed), Limits(0.5 * a), cert).ok
+        assert not check_ring_certificate(game.with_speed(1.05 * game.pursuer_speed), Limits(a), cert).ok
+        assert check_dynamic_evader(game, Limits(a), cert)
+
+
+def test_checker_refuses_tampered_certificates(square_a1):
+    game, cert = square_a1
+    limits = Limits(1.0)
+    missing = dataclasses.replace(cert, cells=cert.cells[1:], targets=cert.targets[1:])
+    assert any("do not cover" in v for v in check_ring_certificate(game, limits, missing).violations)
+    s = cert.cells[:, 0]
+    other = np.where(cert.targets == (s + 1) % 4, (s + 3) % 4, (s + 1) % 4)
+    wrong = check_ring_certificate(game, limits, dataclasses.replace(cert, targets=other))
+    assert not wrong.ok and any("intercepted" in v or "within" in v for v in wrong.violations)
+    small = dataclasses.replace(cert, radii=(0.04,) * 4)
+    assert any("not above" in v for v in check_ring_certificate(game, limits, small).violations)
+    assert not check_ring_certificate(game, Limits(4.0), cert).ok  # a much stronger pursuer
+    assert not check_ring_certificate(_square(0.8, waits=False), limits, cert).ok
+    two = kpdyn.Game(kpdyn.regular_polygon(4), pursuers=2, pursuer_speed=0.8, capture_radius=0.05)
+    assert not check_ring_certificate(two, limits, cert).ok
+
+
+def _simulate(game, cert, a, v, seed, count=400, steps=1200):
+    """Closest approach to the ball minus r, and the end's `|x + g w - p_t| - rho_t`, of
+    double-integrator pursuers (|u| <= a, |w| <= v, velocity projected onto the speed disc, which
+    keeps |w'| <= a) started at random states of random cells and steered by four policies."""
+    rng = np.random.default_rng(seed)
+    p, ve, g = game.layout.anchors, game.evader_speed, cert.lead
+    lo, hi, w_lo, hw = cell_boxes(cert.cells, cert.theta_offset, cert.speed_ratio * ve)
+    c = rng.integers(0, len(cert.cells), 4 * count)
+    w = w_lo[c] + 2 * hw[c, None] * rng.random((len(c), 2))
+    keep = np.hypot(*w.T) <= v
+    c, w = c[keep][:count], w[keep][:count]
+    th = lo[c] + (hi[c] - lo[c]) * rng.random(len(c))
+    s, t = cert.cells[c, 0], cert.targets[c]
+    rho = np.asarray(cert.radii)
+    x = p[s] + rho[s, None] * np.stack([np.cos(th), np.sin(th)], -1) - g * w
+    T = np.hypot(*(p[t] - p[s]).T) / ve
+    bv = (p[t] - p[s]) / T[:, None]
+    policy = np.arange(len(c)) % 4
+    noise = rng.normal(size=(len(c), 2))
+    gap = np.full(len(c), np.inf)
+    for i in range(steps):
+        dt, tau = T / steps, T * i / steps
+        b = p[s] + bv * tau[:, None]
+        if i % 50 == 0:
+            noise = rng.normal(size=(len(c), 2))
+        d = np.where((policy == 0)[:, None], noise,
+                     np.where((policy == 1)[:, None], b - x,
+                              np.where((policy == 2)[:, None], p[t] - x - g * w, b + 0.3 * bv - x - 0.3 * w)))
+        u = a * d / np.maximum(np.hypot(*d.T), 1e-12)[:, None]
+        w2 = w + u * dt[:, None]
+        w2 *= np.minimum(1.0, v / np.maximum(np.hypot(*w2.T), 1e-12))[:, None]
+        x = x + 0.5 * (w + w2) * dt[:, None]
+        w = w2
+        gap = np.minimum(gap, np.hypot(*(x - p[s] - bv * (tau + dt)[:, None]).T) - game.capture_radius)
+    end = np.hypot(*(x + g * w - p[t]).T) - rho[t]
+    return gap, end
+
+
+@pytest.mark.parametrize("which", ["square_a1", "square_a2_lead"])
+def test_simulated_pursuers_never_break_a_certificate(which, request):
+    game, cert = request.getfixturevalue(which)
+    a, v = cert.max_acceleration, game.pursuer_speed
+    gap, end = _simulate(game, cert, a, v, seed=7)
+    assert gap.min() > 0 and end.min() > -1e-9
+    # the simulation can fail: a pursuer twice as strong and 1.5 times as fast breaks both claims
+    gap, end = _simulate(game, cert, 2 * a, 1.5 * v, seed=7)
+    assert gap.min() < 0 and end.min() < 0
+
+
+def test_ring_refuses_bad_input():
+    game = _square(0.8)
+    with pytest.raises(InvalidInputError, match="pursuers must be 1"):
+        ring_certificate(kpdyn.Game(kpdyn.regular_polygon(4), 2, 0.8, capture_radius=0.05), Limits(1.0))
+    with pytest.raises(InvalidInputError, match="radii must be 4"):
+        ring_certificate(game, Limits(1.0), radii=[0.2, 0.2], lead=0.0)
+    with pytest.raises(InvalidInputError, match="radii\\[0\\] = 0.05"):
+        ring_certificate(game, Limits(1.0), radii=[0.05] * 4, lead=0.0)
+    with pytest.raises(InvalidInputError, match="lead must be"):
+        ring_certificate(game, Limits(1.0), radii=[0.2] * 4, lead=-1.0)
+    with pytest.raises(InvalidInputError, match="together"):
+        ring_certificate(game, Limits(1.0), radii=[0.2] * 4)
+    with pytest.raises(InvalidInputError, match="Euclidean"):
+        ring_certificate(game, Limits(1.0, norm="box"))
+    assert not ring_certificate(_square(0.8, waits=False), Limits(1.0)).success
+    assert not ring_certificate(_square(0.8, r=0.0), Limits(1.0), fractions=(0.0,)).success
+
+
+def test_ring_is_the_first_dynamic_evader_certificate_and_round_trips(tmp_path, square_a1):
+    game, _ = square_a1
+    cert, message = dynamic_grid_certificate(game, Limits(1.0), "grid")
+    assert cert is not None and cert.kind == "dynamic ring", message
+    sol = kpdyn.dynamic.solve(game, Limits(1.0))
+    assert sol.outcome == kpdyn.Outcome.EVADER and sol.evader_certificate.kind == "dynamic ring"
+    path = tmp_path / "ring.json"
+    kpdyn.save(sol, path)
+    report = recheck(read(path))
+    assert report.ok, report
+    loaded = read(path).value.evader_certificate
+    assert np.array_equal(loaded.cells, sol.evader_certificate.cells)
+    assert loaded.lead == sol.evader_certificate.lead and loaded.radii == sol.evader_certificate.radii
