@@ -9,6 +9,10 @@ cells, and the median times. Cost grows with the cells, which are octree leaves 
 lane's tests are tight (the angle and both velocity axes halved together), times `samples` time
 intervals per lane; it does not depend on `k` through a grid, unlike the dynamic grid, whose
 position box grows by `v T_max`.
+
+Measured (`--repeat 3`, medians, the other core idle): a = 0.5, k = 0.9: 1.2 s, 5,040 cells, check
+0.05 s; a = 1, k = 0.84: 3.4 s, 11,112 cells, check 0.10 s; a = 2, k = 0.79: 4.0 s, 10,600 cells,
+check 0.12 s; a = 5, k = 0.62 (no certificate): 8.0 s.
 """
 
 import argparse
@@ -20,7 +24,7 @@ from kpdyn.dynamic.ring import ring_certificate
 from kpdyn.dynamic.ring_check import check_ring_certificate
 
 R = 0.05
-ROWS = [(0.5, 0.88), (1.0, 0.8), (2.0, 0.74), (5.0, 0.62)]
+ROWS = [(0.5, 0.9), (1.0, 0.84), (2.0, 0.79), (5.0, 0.62)]
 
 
 def main() -> None:

@@ -35,8 +35,9 @@ from .limits import Limits, require_motion
 
 __all__ = ["RingCertificate", "RingResult", "ring_certificate", "cell_boxes", "lens_distance"]
 
-DEFAULT_FRACTIONS = (0.1, 0.13, 0.16, 0.2, 0.25, 0.3, 0.35, 0.4)  # rho / nearest-anchor distance
-DEFAULT_LEADS = (0.0, 0.05, 0.1, 0.2)  # lead / shortest pass time
+# rho / nearest-anchor distance, and lead / shortest pass time: every pair is tried in turn
+DEFAULT_FRACTIONS = (0.07, 0.08, 0.09, 0.1, 0.11, 0.12, 0.13, 0.14, 0.16, 0.18, 0.2, 0.25, 0.3, 0.35, 0.4)
+DEFAULT_LEADS = (0.0, 0.025, 0.05, 0.1, 0.2)
 
 
 @dataclass(frozen=True, eq=False)
@@ -268,7 +269,7 @@ def _points_pass(tester: _Tester, s: int, level: int) -> bool:
 
 
 def ring_certificate(game: Game, limits: Limits, *, radii=None, lead: float | None = None,
-                     fractions=DEFAULT_FRACTIONS, leads=DEFAULT_LEADS, samples: int = 256, theta_offset: int = 2,
+                     fractions=DEFAULT_FRACTIONS, leads=DEFAULT_LEADS, samples: int = 1024, theta_offset: int = 2,
                      max_level: int = 7, max_cells: int = 2_000_000, tol: float = SAFE_SET_TOL,
                      progress=None) -> RingResult:
     """A ring certificate for one double-integrator pursuer, or the reason there is none.

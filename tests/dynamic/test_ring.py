@@ -198,3 +198,14 @@ def test_ring_is_the_first_dynamic_evader_certificate_and_round_trips(tmp_path, 
     loaded = read(path).value.evader_certificate
     assert np.array_equal(loaded.cells, sol.evader_certificate.cells)
     assert loaded.lead == sol.evader_certificate.lead and loaded.radii == sol.evader_certificate.radii
+
+
+@pytest.mark.slow
+def test_the_finer_search_of_the_docs_certifies_the_square_at_a_2_k_0_8():
+    """docs/evader-certificates.md: about 20 s."""
+    game = _square(0.8)
+    result = ring_certificate(game, Limits(2.0), fractions=tuple(np.round(np.arange(0.06, 0.2, 0.005), 4)),
+                              leads=(0.0, 0.01, 0.02, 0.03, 0.04, 0.06), samples=2048, max_level=8)
+    assert result.success, result.message
+    assert check_ring_certificate(game, Limits(2.0), result.certificate).ok
+    assert not ring_certificate(_square(0.8), Limits(2.0)).success  # the defaults stop at 0.791
