@@ -10,9 +10,10 @@ lane's tests are tight (the angle and both velocity axes halved together), times
 intervals per lane; it does not depend on `k` through a grid, unlike the dynamic grid, whose
 position box grows by `v T_max`.
 
-Measured (`--repeat 3`, medians, the other core idle): a = 0.5, k = 0.9: 1.2 s, 5,040 cells, check
-0.05 s; a = 1, k = 0.84: 3.4 s, 11,112 cells, check 0.10 s; a = 2, k = 0.79: 4.0 s, 10,600 cells,
-check 0.12 s; a = 5, k = 0.62 (no certificate): 8.0 s.
+Measured (`--repeat 3`, medians, the other core idle): a = 0.5, k = 0.9: 0.13 s, 5,040 cells,
+check 0.06 s; a = 1, k = 0.84: 0.37 s, 11,112 cells, check 0.14 s; a = 2, k = 0.79: 0.41 s,
+10,600 cells, check 0.16 s; a = 5, k = 0.62 (no certificate): 0.93 s. Before the interception
+test was compiled (numpy over all intervals): 1.2, 3.4, 4.0 and 8.0 s.
 """
 
 import argparse

@@ -48,8 +48,7 @@ def _parser() -> argparse.ArgumentParser:
     accel.add_argument("--dynamic-cells", type=_cell_pair, default=None, metavar="HX,HV",
                        help="dynamic game, one pursuer: position and velocity cell sides of the evader's "
                             "position-velocity grid (distance, distance/time; default 3.5 %% of the layout "
-                            "diameter and 0.15 min(v_p, v_e)); given, the grid is used alone, without the "
-                            "ring certificate tried first")
+                            "diameter and 0.15 min(v_p, v_e)); a ring certificate is tried before the grid")
     evader = _Parser(add_help=False)
     evader.add_argument("--evader", choices=["auto", "angular", "grid", "none"], default="auto",
                         help="evader certificates: auto (angular, then the grid safe set for m = 1, or m = 2 "

@@ -39,8 +39,8 @@ def solve(game: Game, *, limits=None, method: str = "general", tol: float = MARG
     `reaction_delay` (time), dynamic game only: execution errors the strategy must tolerate;
     `dynamic_cells` (dynamic game only): `(hx, hv)`, the position (distance) and velocity
     (distance / time) cell sides of the position-velocity evader grid (default
-    `kpdyn.dynamic.evader.default_cells`); given, the grid is used alone, else a ring certificate
-    (`kpdyn.dynamic.ring`) is tried first.
+    `kpdyn.dynamic.evader.default_cells`); a ring certificate (`kpdyn.dynamic.ring`) is tried
+    before the grid.
 
     Refused up front (`InvalidInputError`): more than `n(n-1)` pursuers for `n` anchors, and a
     pursuer-strategy search beyond `n = 64` anchors (`n = 32` with two or more pursuers).

@@ -65,12 +65,12 @@ def dynamic_grid_certificate(game: Game, limits: Limits, evader: str, *, cells=N
                              memory_limit: float = MEMORY_LIMIT, progress=None):
     """`(certificate or None, message)`: a ring certificate if there is one, else the dynamic grid
     safe set on `cells = (hx, hv)` (default `default_cells`), each re-checked by its independent
-    checker. Cells given explicitly ask for the grid alone. With `evader="auto"` a grid over `memory_limit` gives None; `progress(sweep,
+    checker. `cells` are the grid's; the ring (about a second) is always tried first. With `evader="auto"` a grid over `memory_limit` gives None; `progress(sweep,
     changed)` is called after each sweep of the grid."""
     if not uses_dynamic_grid(evader, game, limits):
         return None, ""
-    ring = ring_certificate(game, limits) if cells is None else None  # cells given: the grid they ask for
-    if ring is not None and ring.success:
+    ring = ring_certificate(game, limits)
+    if ring.success:
         report = check_ring_certificate(game, limits, ring.certificate)
         if report.ok:
             return ring.certificate, ring.message

@@ -163,6 +163,8 @@ class _Tester:
 
     def lane_ok(self, s: int, t: int, xc, dx, wc, dw) -> np.ndarray:
         """Which cells may pass `s -> t`: free at every time interval and outside `rho_t` on arrival."""
+        from ._ring_kernels import never_intercepted
+
         p, ve, v, a, r, eps = self.p, self.ve, self.v, self.a, self.r, self.eps
         length = float(np.linalg.norm(p[t] - p[s]))
         T = length / ve
@@ -172,19 +174,11 @@ class _Tester:
         g = self.lead
         ok = lens_distance(p[t], xc + wc * (T + g), dx + dw * (T + g) + a * T * (0.5 * T + g), xc,
                            dx + v * (T + g)) > self.radii[t] + eps
-        n = self.samples
-        half = 0.5 * T / n
-        tau = (2 * np.arange(n) + 1) * half
-        end = tau + half
-        rel_speed = _norm(ball_v - wc)
-        rows = np.flatnonzero(ok)
-        for chunk in np.array_split(rows, max(1, len(rows) * n // 2 ** 20)):
-            bx = (p[s] - xc[chunk])[:, None, :] + ball_v * tau[:, None]  # ball minus arc midpoint
-            drift = bx - wc[chunk, None, :] * tau[:, None]
-            f1 = _norm(drift) - rel_speed[chunk, None] * half - (dx[chunk, None] + dw[chunk, None] * end
-                                                                 + 0.5 * a * end * end)
-            f2 = _norm(bx) - ve * half - (dx[chunk, None] + v * end)
-            ok[chunk] = (np.maximum(f1, f2) > r + eps).all(axis=1)
+        rel0 = p[s] - xc  # ball minus the cell's position centre at tau = 0
+        never_intercepted(np.ascontiguousarray(rel0[:, 0]), np.ascontiguousarray(rel0[:, 1]),
+                          np.ascontiguousarray(wc[:, 0]), np.ascontiguousarray(wc[:, 1]),
+                          np.ascontiguousarray(dx, float), np.ascontiguousarray(dw, float), float(ball_v[0]),
+                          float(ball_v[1]), T, int(self.samples), a, v, ve, r + eps, ok)
         return ok
 
     def targets(self, s: int, cells: np.ndarray):

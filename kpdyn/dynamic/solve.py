@@ -115,7 +115,7 @@ def solve(game: Game, limits: Limits, *, method: str = "general", tol: float = M
     For one pursuer a ring certificate (`ring.py`, about a second) is tried first, then the
     position-velocity grid on `dynamic_cells = (hx, hv)` (distance, distance / time; default
     `kpdyn.dynamic.evader.default_cells`); finer cells certify more and cost about
-    `(1/hx)^2 (1/hv)^2`. Cells given explicitly ask for the grid alone.
+    `(1/hx)^2 (1/hv)^2`.
 
     Repositions and close-ins *creep* (`model`): braking from their speed takes `creep` times
     the shortest pass time (None: they go at full speed, braking takes `v/a`). The speed, the

@@ -251,7 +251,7 @@ def test_inertia_saves_the_evader_above_the_kinematic_critical_speed(certificate
     assert kpdyn.solve(game, evader="none").outcome == "pursuers"  # kinematically the pursuers win
     assert check_dynamic_safe_set(game, limits, cert).ok
     sol = kpdyn.solve(game, limits=limits, cruise_ladder=(1.0,))
-    # the ring certificate, tried first, proves it too (given cells, the grid alone: the next test)
+    # the ring certificate, tried first, proves it too (where it does not, the grid: the next test)
     assert sol.outcome == "evader" and sol.evader_certificate.kind == "dynamic ring"
 
 
@@ -259,8 +259,10 @@ def test_solve_takes_the_grid_cells_it_is_given(certificate, capsys):
     from kpdyn.cli import main
 
     game, limits, _ = certificate
-    sol = kpdyn.solve(game, limits=limits, cruise_ladder=(1.0,), dynamic_cells=(0.1, 0.2))
-    assert sol.outcome == "evader" and sol.evader_certificate.positions.h == 0.1
+    fast = game.with_speed(1.0)  # above what the ring proves at a = 0.25 (0.95), so the grid decides
+    sol = kpdyn.solve(fast, limits=limits, cruise_ladder=(1.0,), dynamic_cells=(0.1, 0.2))
+    assert sol.outcome == "evader" and sol.evader_certificate.kind == "dynamic safe set"
+    assert sol.evader_certificate.positions.h == 0.1
     assert sol.evader_certificate.velocities.h == 0.2
     for bad in ((0.1,), (0.1, -0.2), (0.1, float("nan")), "0.1"):
         with pytest.raises(InvalidInputError, match="dynamic_cells"):

@@ -200,9 +200,8 @@ def test_ring_is_the_first_dynamic_evader_certificate_and_round_trips(tmp_path, 
     assert loaded.lead == sol.evader_certificate.lead and loaded.radii == sol.evader_certificate.radii
 
 
-@pytest.mark.slow
 def test_the_finer_search_of_the_docs_certifies_the_square_at_a_2_k_0_8():
-    """docs/evader-certificates.md: about 20 s."""
+    """docs/evader-certificates.md: a few seconds."""
     game = _square(0.8)
     result = ring_certificate(game, Limits(2.0), fractions=tuple(np.round(np.arange(0.06, 0.2, 0.005), 4)),
                               leads=(0.0, 0.01, 0.02, 0.03, 0.04, 0.06), samples=2048, max_level=8)
