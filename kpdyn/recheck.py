@@ -154,36 +154,29 @@ def _safe_set(game: Game, certificate) -> list[Check]:
 register_check("safe set", _safe_set)
 
 
-def _dynamic_safe_set(game: Game, certificate, limits) -> list[Check]:
-    from .dynamic.limits import Limits
-    from .dynamic.safeset_check import check_dynamic_safe_set
+def _dynamic_check(name: str, checker: str, counted: str):
+    """The re-verification of a position-velocity certificate kind, by `kpdyn.dynamic.<checker>`."""
+    def check(game: Game, certificate, limits) -> list[Check]:
+        import importlib
 
-    if limits is None:  # a bare certificate: check it against the acceleration it states
-        limits = Limits(certificate.max_acceleration)
-    report = check_dynamic_safe_set(game, limits, certificate)
-    if not report.ok:
-        return [Check("evader certificate", False, f"dynamic grid safe set: {report.violations[0]}")]
-    return [Check("evader certificate", True, f"dynamic grid safe set re-checked in the game (k = "
-                  f"{game.speed_ratio:.6g}, r = {game.capture_radius:g}, a = {limits.max_acceleration:g}): "
-                  f"{report.states_checked:,} safe states")]
+        from .dynamic.limits import Limits
 
-
-def _dynamic_ring(game: Game, certificate, limits) -> list[Check]:
-    from .dynamic.limits import Limits
-    from .dynamic.ring_check import check_ring_certificate
-
-    if limits is None:  # a bare certificate: check it against the acceleration it states
-        limits = Limits(certificate.max_acceleration)
-    report = check_ring_certificate(game, limits, certificate)
-    if not report.ok:
-        return [Check("evader certificate", False, f"ring certificate: {report.violations[0]}")]
-    return [Check("evader certificate", True, f"ring certificate re-checked in the game (k = {game.speed_ratio:.6g}, "
-                  f"r = {game.capture_radius:g}, a = {limits.max_acceleration:g}): {report.states_checked:,} cells")]
+        module, function = checker.rsplit(".", 1)
+        if limits is None:  # a bare certificate: check it against the acceleration it states
+            limits = Limits(certificate.max_acceleration)
+        report = getattr(importlib.import_module(f"kpdyn.dynamic.{module}"), function)(game, limits, certificate)
+        if not report.ok:
+            return [Check("evader certificate", False, f"{name}: {report.violations[0]}")]
+        return [Check("evader certificate", True, f"{name} re-checked in the game (k = {game.speed_ratio:.6g}, "
+                      f"r = {game.capture_radius:g}, a = {limits.max_acceleration:g}): "
+                      f"{report.states_checked:,} {counted}")]
+    return check
 
 
 _NEEDS_LIMITS = {"dynamic safe set", "dynamic ring"}
-register_check("dynamic safe set", _dynamic_safe_set)
-register_check("dynamic ring", _dynamic_ring)
+register_check("dynamic safe set", _dynamic_check("dynamic grid safe set", "safeset_check.check_dynamic_safe_set",
+                                                  "safe states"))
+register_check("dynamic ring", _dynamic_check("ring certificate", "ring_check.check_ring_certificate", "cells"))
 
 
 def recheck(document: Document) -> RecheckReport:

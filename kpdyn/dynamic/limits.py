@@ -51,3 +51,15 @@ def require_motion(limits: Limits, *, jerk: bool, box: bool, what: str) -> Limit
     if problem is not None:
         raise InvalidInputError(problem)
     return limits
+
+
+def require_one_pursuer(game, limits: Limits, what: str) -> None:
+    """`InvalidInputError` unless `game` and `limits` are valid, `game` has one pursuer and
+    `limits` is Euclidean (a jerk bound is fine): what the position-velocity evader certificates take."""
+    from ..validation import require_game, require_limits
+
+    require_game(game)
+    require_limits(limits)
+    if game.pursuers != 1:
+        raise InvalidInputError(f"pursuers must be 1 for {what}, got {game.pursuers}")
+    require_motion(limits, jerk=True, box=False, what=what)

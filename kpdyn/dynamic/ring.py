@@ -30,8 +30,8 @@ import numpy as np
 from ..errors import InvalidInputError
 from ..game import Game
 from ..numerics import SAFE_SET_TOL
-from ..validation import count, require_game, require_limits
-from .limits import Limits, require_motion
+from ..validation import count
+from .limits import Limits, require_one_pursuer
 
 __all__ = ["RingCertificate", "RingResult", "ring_certificate", "cell_boxes", "lens_distance"]
 
@@ -275,11 +275,7 @@ def ring_certificate(game: Game, limits: Limits, *, radii=None, lead: float | No
     `samples` time intervals per pass, cells refined to `max_level` (`2^(max_level + theta_offset)`
     arcs, `2^max_level` velocity cells per axis). `progress(message)` is called per trial.
     """
-    require_game(game)
-    require_limits(limits)
-    if game.pursuers != 1:
-        raise InvalidInputError(f"pursuers must be 1 for a ring certificate, got {game.pursuers}")
-    require_motion(limits, jerk=True, box=False, what="the ring certificate")
+    require_one_pursuer(game, limits, "the ring certificate")
     count("samples", samples, 8)
     count("max_level", max_level, 1)
     count("theta_offset", theta_offset, 0)

@@ -36,8 +36,8 @@ from ..kinematic.cell_gap import cells_clear_hull
 from ..kinematic.regions import lane_set
 from ..kinematic.safeset import SafeSetResult, no_fixed_point, sweep_to_fixed_point
 from ..numerics import SAFE_SET_TOL
-from ..validation import count, positive, require_game, require_limits
-from .limits import Limits, require_motion
+from ..validation import count, positive
+from .limits import Limits, require_one_pursuer
 
 __all__ = ["DynamicSafeSetCertificate", "dynamic_safe_set", "dynamic_grids",
            "estimate_dynamic_bytes"]
@@ -202,11 +202,7 @@ def dynamic_safe_set(game: Game, limits: Limits, *, hx: float = 0.05, hv: float 
     `memory_limit` bytes is refused. A certificate only if the iteration converged and some state
     is safe.
     """
-    require_game(game)
-    require_limits(limits)
-    if game.pursuers != 1:
-        raise InvalidInputError(f"pursuers must be 1 for a dynamic grid certificate, got {game.pursuers}")
-    require_motion(limits, jerk=True, box=False, what="the dynamic grid certificate")
+    require_one_pursuer(game, limits, "the dynamic grid certificate")
     count("samples", samples, 8)
     count("max_iterations", max_iterations, 1)
     need = estimate_dynamic_bytes(game, hx, hv)
