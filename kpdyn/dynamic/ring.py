@@ -230,7 +230,7 @@ def _refine(tester: _Tester, s: int, start_level: int, max_level: int, max_cells
         if not len(failed):
             break
         hopeless = ~_centres_pass(tester, s, failed)
-        if hopeless.any():  # a centre with no pass, as a point, fails every cell holding it
+        if hopeless.any():  # its centre fails as a point: finer cells would hardly help; giving up is sound
             failed = failed[hopeless]
         if hopeless.any() or failed[0, 1] >= max_level:
             lo, hi, w_lo, hw = cell_boxes(failed[:1], tester.theta_offset, tester.v)
