@@ -154,17 +154,15 @@ def _safe_set(game: Game, certificate) -> list[Check]:
 register_check("safe set", _safe_set)
 
 
-def _dynamic_check(name: str, checker: str, counted: str):
-    """The re-verification of a position-velocity certificate kind, by `kpdyn.dynamic.<checker>`."""
+def _dynamic_check(name: str, counted: str):
+    """The re-verification of a position-velocity certificate kind (`dynamic_evader_report`)."""
     def check(game: Game, certificate, limits) -> list[Check]:
-        import importlib
-
+        from .dynamic.evader import dynamic_evader_report
         from .dynamic.limits import Limits
 
-        module, function = checker.rsplit(".", 1)
         if limits is None:  # a bare certificate: check it against the acceleration it states
             limits = Limits(certificate.max_acceleration)
-        report = getattr(importlib.import_module(f"kpdyn.dynamic.{module}"), function)(game, limits, certificate)
+        report = dynamic_evader_report(game, limits, certificate)
         if not report.ok:
             return [Check("evader certificate", False, f"{name}: {report.violations[0]}")]
         return [Check("evader certificate", True, f"{name} re-checked in the game (k = {game.speed_ratio:.6g}, "
@@ -174,9 +172,8 @@ def _dynamic_check(name: str, checker: str, counted: str):
 
 
 _NEEDS_LIMITS = {"dynamic safe set", "dynamic ring"}
-register_check("dynamic safe set", _dynamic_check("dynamic grid safe set", "safeset_check.check_dynamic_safe_set",
-                                                  "safe states"))
-register_check("dynamic ring", _dynamic_check("ring certificate", "ring_check.check_ring_certificate", "cells"))
+register_check("dynamic safe set", _dynamic_check("dynamic grid safe set", "safe states"))
+register_check("dynamic ring", _dynamic_check("ring certificate", "cells"))
 
 
 def recheck(document: Document) -> RecheckReport:

@@ -21,16 +21,23 @@ from .safeset import dynamic_safe_set, estimate_dynamic_bytes
 from .safeset_check import check_dynamic_safe_set
 
 __all__ = ["INERTIA_LIMIT", "default_cells", "dynamic_cell_sides", "uses_dynamic_grid", "dynamic_grid_certificate",
-           "check_dynamic_evader"]
+           "check_dynamic_evader", "dynamic_evader_report"]
 
 _CHECKERS = {"dynamic safe set": check_dynamic_safe_set, "dynamic ring": check_ring_certificate}
 
 
+def dynamic_evader_report(game: Game, limits: Limits, certificate):
+    """The independent checker's report on a position-velocity evader certificate (ring or grid)
+    in `game` at `limits`."""
+    return _CHECKERS[certificate.kind](game, limits, certificate)
+
+
 def check_dynamic_evader(game: Game, limits: Limits, certificate) -> bool:
-    """Whether a position-velocity evader certificate (ring or grid) re-checks in `game` at
-    `limits`; certificates of the kinematic game hold at every acceleration."""
-    check = _CHECKERS.get(getattr(certificate, "kind", ""))
-    return True if check is None else check(game, limits, certificate).ok
+    """Whether a position-velocity evader certificate re-checks in `game` at `limits`;
+    certificates of the kinematic game hold at every acceleration."""
+    if getattr(certificate, "kind", "") not in _CHECKERS:
+        return True
+    return dynamic_evader_report(game, limits, certificate).ok
 
 INERTIA_LIMIT = 20.0  # a L_min / v_e^2 above which the dynamic grid is not tried in "auto"
 
@@ -65,8 +72,9 @@ def dynamic_grid_certificate(game: Game, limits: Limits, evader: str, *, cells=N
                              memory_limit: float = MEMORY_LIMIT, progress=None):
     """`(certificate or None, message)`: a ring certificate if there is one, else the dynamic grid
     safe set on `cells = (hx, hv)` (default `default_cells`), each re-checked by its independent
-    checker. `cells` are the grid's; the ring (about a second) is always tried first. With `evader="auto"` a grid over `memory_limit` gives None; `progress(sweep,
-    changed)` is called after each sweep of the grid."""
+    checker. `cells` are the grid's; the ring (about a second) is always tried first. With
+    `evader="auto"` a grid over `memory_limit` gives None; `progress(sweep, changed)` is called
+    after each sweep of the grid."""
     if not uses_dynamic_grid(evader, game, limits):
         return None, ""
     ring = ring_certificate(game, limits)
