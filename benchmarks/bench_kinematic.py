@@ -1,9 +1,11 @@
 """Kinematic solver benchmarks: median wall times over several runs, printed as a table.
 
-    python benchmarks/bench_kinematic.py [--repeat 3] [--quick] [--scaling]
+    python benchmarks/bench_kinematic.py [--repeat 3] [--quick] [--scaling] [--many]
 
 `--quick` skips the critical-speed rows; `--scaling` adds solves at 1.1 x the corollary speed for
-n = 5..9 anchors and m = 1..3 pursuers, to show how the cost grows.
+n = 5..9 anchors and m = 1..3 pursuers, to show how the cost grows; `--many` adds single probes
+just above the certified highs of (7, 3), (9, 4) and (11, 5), where the synthesis grows the most
+nodes (the (11, 5) probe takes minutes, so it runs once).
 """
 
 import argparse
@@ -28,12 +30,16 @@ def main():
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--quick", action="store_true", help="skip the critical-speed rows")
     ap.add_argument("--scaling", action="store_true", help="add solves for n = 5..9, m = 1..3")
+    ap.add_argument("--many", action="store_true", help="add probes near the highs of (7, 3), (9, 4), (11, 5)")
     args = ap.parse_args()
     rows = [solve_row(n, m, k, args.repeat) for n, m, k in
             [(5, 2, 0.35), (5, 1, 0.815), (7, 1, 0.905), (5, 4, 0.05), (7, 3, 0.35)]]
     if args.scaling:
         rows += [solve_row(n, m, 1.1 * corollary_evader_bound(n, m), args.repeat)
                  for m in (1, 2, 3) for n in range(5, 10) if m < n]
+    if args.many:
+        rows += [solve_row(n, m, k, args.repeat if n < 11 else 1)
+                 for n, m, k in [(7, 3, 0.2600), (9, 4, 0.2424), (11, 5, 0.2196)]]
     if not args.quick:
         for n, m in [(5, 1), (5, 2), (7, 3)]:
             t, b = timed(lambda: kpdyn.critical_speed(kpdyn.regular_polygon(n), m, tol=1e-3), 1)

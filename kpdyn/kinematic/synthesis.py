@@ -28,6 +28,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..game import Game
+from ._synthesis_kernels import answering_pairs, best_answers
 from .regions import exit_steps, lane_set, level_hull, margins, paired_margins
 from .transitions import bottleneck_assignment, bottleneck_batch, bottleneck_kernel, bottleneck_values
 
@@ -171,30 +172,44 @@ class _Synthesiser:
             lam[b, j, l] = step
         return lam
 
-    def _answerers(self, y_id, pool):
-        """Pool nodes that answer node `y_id` at the start of a move: pool indices and perms `(F,)`.
+    def _answerers(self, y_ids, pool):
+        """Pool nodes that answer each node of `y_ids` at the start of a move: per node, pool
+        indices and perms `(F,)`.
 
         A pool node `z` answers under permutation `p` iff every pursuer starts within reach:
-        `|y_j - z_p(j)| <= reach`. Memoised; a grown pool is searched only in its new part.
+        `|y_j - z_p(j)| <= reach`. Memoised per node; a grown pool is searched only in its new part,
+        and all nodes of one call at once.
+        """
+        z = pool[0]
+        empty = (np.zeros(0, dtype=int), np.zeros(0, dtype=int), 0)
+        stale = [y for y in dict.fromkeys(y_ids) if self._answer_memo.get(y, empty)[2] < len(z)]
+        if stale:
+            for y_id, (ni, pi) in zip(stale, self._new_answerers(stale, pool)):
+                old_ni, old_pi, _ = self._answer_memo.get(y_id, empty)
+                self._answer_memo[y_id] = (np.concatenate([old_ni, ni]), np.concatenate([old_pi, pi]), len(z))
+        return [self._answer_memo.get(y, empty)[:2] for y in y_ids]
+
+    def _new_answerers(self, y_ids, pool):
+        """`_answerers` of distinct nodes `y_ids`, each in the part of the pool it has not searched.
+
+        Cheap, exact pre-filter: projected on a line, an assignment moves no point by less than the
+        sorted (1-D bottleneck) matching does, so answering nodes have sorted projections within
+        reach of y's on every one of `_DIRECTIONS`. Then every permutation (`m <= ENUMERATED`), or
+        the bottleneck assignment (`_matched`).
         """
         z, reach, _, shadows, _ = pool
-        ni, pi, upto = self._answer_memo.get(y_id, (np.zeros(0, dtype=int), np.zeros(0, dtype=int), 0))
-        if upto < len(z):
-            y = self.nodes[y_id].positions
-            # cheap, exact pre-filter: projected on a line, an assignment moves no point by less
-            # than the sorted (1-D bottleneck) matching does, so answering nodes have
-            # sorted projections within reach of y's on every one of `_DIRECTIONS`
-            gap = np.abs(shadows[upto:] - np.sort(y @ _DIRECTIONS, axis=0)).max(axis=(1, 2))
-            new = upto + np.flatnonzero(gap <= reach[upto:])
-            gap = y[None, :, None, :] - z[new][:, None, :, :]  # (Q, m, m, 2)
-            if self.m <= ENUMERATED:
-                c = (gap[..., 0] ** 2 + gap[..., 1] ** 2)[:, np.arange(self.m), self.perms]  # (Q, P, m)
-                qi, p = np.nonzero((c <= (reach[new] * reach[new])[:, None, None]).all(axis=2))
-            else:
-                qi, p = self._matched(np.hypot(gap[..., 0], gap[..., 1]), reach[new])
-            ni, pi = np.concatenate([ni, new[qi]]), np.concatenate([pi, p])
-            self._answer_memo[y_id] = (ni, pi, len(z))
-        return ni, pi
+        y = np.array([self.nodes[i].positions for i in y_ids])  # (B, m, 2)
+        upto = np.array([self._answer_memo[i][2] if i in self._answer_memo else 0 for i in y_ids], dtype=np.int64)
+        ys = np.sort(y @ _DIRECTIONS, axis=1).reshape(len(y), -1)  # (B, m D)
+        exact = self.m <= ENUMERATED
+        bi, ji, pi = answering_pairs(ys, upto, np.ascontiguousarray(shadows.reshape(len(z), -1)), reach, y,
+                                     np.ascontiguousarray(z), exact)
+        if not exact:
+            gap = y[bi][:, :, None, :] - z[ji][:, None, :, :]  # (Q, m, m, 2)
+            q, pi = self._matched(np.hypot(gap[..., 0], gap[..., 1]), reach[ji])
+            bi, ji = bi[q], ji[q]
+        cuts = np.searchsorted(bi, np.arange(1, len(y)))
+        return list(zip(np.split(ji, cuts), np.split(pi, cuts)))
 
     def _matched(self, cost, reach):
         """For many pursuers: the candidates `q` of `cost (Q, m, m)` (pursuer j to point k) that some
@@ -226,30 +241,18 @@ class _Synthesiser:
         z, reach, ids, _, lane_of = pool
         B, L = len(y_ids), len(self.lanes[s])
         steps, answers = np.full((B, L), -np.inf), [[None] * L for _ in range(B)]
-        parts = [self._answerers(y_id, pool) for y_id in y_ids]
+        parts = self._answerers(y_ids, pool)
         sizes = [len(part[0]) for part in parts]
         if not sum(sizes):
             return steps, answers
         ni, pi = np.concatenate([part[0] for part in parts]), np.concatenate([part[1] for part in parts])
         bi = np.repeat(np.arange(B), sizes)
-        keep = need[bi, lane_of[ni]]
-        bi, ni, pi = bi[keep], ni[keep], pi[keep]
-        if not len(bi):
-            return steps, answers
-        e = y[bi] - z[ni[:, None], self.perms[pi]]  # (F, m, 2): pursuer j to its answering point
-        c = np.einsum("fjk,fjk->fj", e, e) - (reach[ni] * reach[ni])[:, None]
-        dq = d[bi]
-        a = np.einsum("fjk,fjk->fj", dq, dq)
-        b2 = 2.0 * np.einsum("fjk,fjk->fj", e, dq)
-        with np.errstate(invalid="ignore", divide="ignore"):
-            root = (-b2 + np.sqrt(np.maximum(b2 * b2 - 4.0 * a * c, 0.0))) / (2.0 * a)
-        value = np.where(a > 0, root, np.inf).min(axis=1)  # (F,): exit from some pursuer's reach
-        key = bi * L + lane_of[ni]
-        order = np.lexsort((-value, key))  # by (search, lane), best value first
-        first = order[np.r_[True, key[order][1:] != key[order][:-1]]]
-        steps.flat[key[first]] = value[first]
-        for f in first:
-            answers[bi[f]][lane_of[ni[f]]] = (int(ids[ni[f]]), self.perms[pi[f]])
+        best = np.full((B, L), -1, dtype=np.int64)
+        best_answers(bi, ni, pi, np.ascontiguousarray(y, dtype=float), np.ascontiguousarray(d, dtype=float), z,
+                     self.perms, reach, lane_of, need, steps, best)
+        for b, lane in zip(*np.nonzero(best >= 0)):
+            f = best[b, lane]
+            answers[b][lane] = (int(ids[ni[f]]), self.perms[pi[f]])
         return steps, answers
 
     def _assign(self, y, targets):
