@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import math
 import time
-from concurrent.futures import ProcessPoolExecutor
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from multiprocessing import get_context
@@ -149,13 +148,24 @@ class _Prober:
     def pool(self, workers: int):
         """A context in which `many` decides probes on `workers` processes (none for one)."""
         self.workers = workers
-        self._pool = ProcessPoolExecutor(workers, mp_context=get_context("spawn")) if workers > 1 else None
         try:
             yield self
         finally:
-            if self._pool is not None:
-                self._pool.shutdown(cancel_futures=True)
-            self._pool, self.workers = None, 1
+            self._stop()
+            self.workers = 1
+
+    def _processes(self):
+        """The worker processes, started when first needed (and again after `_stop`)."""
+        if self._pool is None:
+            self._pool = get_context("spawn").Pool(self.workers)
+        return self._pool
+
+    def _stop(self):
+        """End the worker processes and whatever probes they are still deciding."""
+        if self._pool is not None:
+            self._pool.terminate()
+            self._pool.join()
+            self._pool = None
 
     def _record(self, k: float, sol: Solution, seconds: float) -> Solution:
         self.probes.append((k, sol.outcome, seconds))
@@ -169,14 +179,28 @@ class _Prober:
         return self._record(k, sol, seconds)
 
     def many(self, ks) -> list[Solution]:
-        """Solutions at every speed ratio of `ks`, decided at once on the pool if there is one."""
+        """Solutions at the speed ratios of `ks`, in order, up to the first pursuer win (every
+        caller stops there), decided at once on the worker processes if there are any. Probes
+        still running above a win are stopped, not waited for: higher speeds often take longest."""
         ks = list(ks)
-        if self._pool is None or len(ks) < 2:
-            return [self(k) for k in ks]
+        out: list[Solution] = []
+        if self.workers < 2 or len(ks) < 2:
+            for k in ks:
+                out.append(self(k))
+                if out[-1].outcome == "pursuers":
+                    break
+            return out
         options = {key: value for key, value in self.solve_options.items() if key != "progress"}
-        futures = [self._pool.submit(_decide, self.solver, self.base.with_speed(k * self.base.evader_speed),
-                                     self.method, options) for k in ks]
-        return [self._record(k, *future.result()) for k, future in zip(ks, futures)]
+        pool = self._processes()
+        jobs = [pool.apply_async(_decide, (self.solver, self.base.with_speed(k * self.base.evader_speed), self.method,
+                                           options)) for k in ks]
+        for k, job in zip(ks, jobs):
+            out.append(self._record(k, *job.get()))
+            if out[-1].outcome == "pursuers":
+                if not all(later.ready() for later in jobs[len(out):]):
+                    self._stop()
+                break
+        return out
 
 
 def _evader_side(prober: _Prober, timings: dict, layout, pursuers, **options):

@@ -1,10 +1,13 @@
 import math
+import time
 
 import numpy as np
 import pytest
 
 import kpdyn
 from kpdyn.kinematic.bounds import PAPER_LEMMA_SPEEDS, corollary_evader_bound
+from kpdyn.kinematic.critical import _Prober
+from kpdyn.kinematic.solve import solve
 
 
 def check_bracket(b, n, m):
@@ -108,3 +111,22 @@ def test_workers_decide_probes_at_once_and_certify_the_same_way():
     assert len(par.probes) >= len(serial.probes)
     with pytest.raises(kpdyn.InvalidInputError, match="workers"):
         kpdyn.critical_speed(lay, 1, workers=0)
+
+
+def _slow_above_0_9(game, **options):
+    """A stand-in pursuer solver for worker processes: the real one, two minutes late above k = 0.9."""
+    if game.speed_ratio > 0.9:
+        time.sleep(120)
+    return solve(game, **options)
+
+
+def test_workers_stop_probes_above_a_win_instead_of_waiting_for_them():
+    prober = _Prober(kpdyn.Game(kpdyn.regular_polygon(5), 1, 1.0), _slow_above_0_9, "general", {}, None)
+    with prober.pool(2):
+        start = time.perf_counter()
+        first = prober.many([0.85, 0.95])  # one pentagon pursuer wins from cos(pi/5) = 0.809 on
+        assert time.perf_counter() - start < 60
+        assert [s.outcome for s in first] == ["pursuers"] and [k for k, _, _ in prober.probes] == [0.85]
+        again = prober.many([0.7, 0.86])  # fresh processes after the stop: both decided, in order
+        assert [s.outcome for s in again] == ["undecided", "pursuers"]
+    assert prober._pool is None
