@@ -108,9 +108,9 @@ SLOW = {  # run as written, in the slow suite only
 NOT_RUN = {  # times on 2 shared cores
     "python examples/06_play_sweep_certificates.py pent.certificates --depth 3 --samples 4":
         "plays the certificates of the pentagon's trace above; the example itself runs on a sweep's",
-    "python examples/01_reproduce_brackets.py --cases 11:5": "about half an hour: 16 probes of 0.5-4 minutes (README)",
+    "python examples/01_reproduce_brackets.py --cases 11:5": "one process: 13-16 probes of 0.5-2 minutes each, not timed as a whole (README)",
     "kpdyn critical-speed --layout regular:11 --pursuers 5 --tol 1e-3 --workers 2":
-        "16 minutes on both cores (README)",
+        "13 minutes on both cores (README)",
     "kpdyn sweep examples/study_pentagon_hexagon.toml": "1080 cells: hours on 2 cores (README, Studies)",
     "kpdyn sweep STUDY.toml --scheduler tcp://host:8786": "needs a running dask.distributed scheduler",
     "python examples/03_dynamic_speed_curve.py --out k_star.png": "six brackets of the pentagon, m = 2: over half an hour",
