@@ -141,7 +141,11 @@ def check_strategy(game: Game, strategy, *, tol: float = CHECK_TOL) -> CheckRepo
                 if t != s and not any(intercepts(game, s, t, x[j], slack) for j in range(m))]
 
     def held(s, t, x, y, slack):
-        return any(intercepts(game, s, t, x[j], slack) and intercepts(game, s, t, y[j], slack) for j in range(m))
+        # pursuer j's move may end within r of p_s, in capture: its margin is concave and >= 0 there,
+        # so a lane it blocks at the start stays blocked until the capture (docs/model.md section 2)
+        return any(intercepts(game, s, t, x[j], slack)
+                   and (math.dist(y[j], p[s]) <= game.capture_radius or intercepts(game, s, t, y[j], slack))
+                   for j in range(m))
 
     def response(s, t, x, y, z):
         reach = game.pursuer_speed * game.pass_time(s, t)

@@ -19,6 +19,7 @@ from .evader_verdict import angular_certificate, check_evader_method, grid_certi
 from .formations import GroupCache
 from .paper import paper_catalog
 from .strategy import Caps, Strategy, Tolerances, export_strategy
+from .grid_strategy import grid_strategy
 from .synthesis import synthesise
 from .transitions import bottleneck_kernel, distance_matrix, greedy_bottleneck
 
@@ -269,16 +270,24 @@ def _pursuer_side(game, method, tol, max_rounds, lanes, model, checker, limits, 
                          progress=round_done if timings.progress is not None else None)
     stats = {"formations": len(catalog), "rounds": syn.rounds, "synthesis nodes": len(syn.nodes),
              "line searches": syn.line_searches, "group solves": cache.solves}
-    if not syn.nodes:
+    grid = None
+    if syn.hub is None and model is None and game.pursuers == 1 and method == "general":
+        with timings("grid strategy"):  # formations miss anchors where no one point blocks every lane
+            grid = grid_strategy(game, tol=tol)
+        stats.update({f"grid {key}": value for key, value in grid.stats.items()})
+    if not syn.nodes and not (grid is not None and grid.success):
         return Solution(game, Outcome.UNDECIDED, method, None, None, None,
-                        "no formation closes in at any anchor, and no evader certificate either", dict(timings),
-                        stats, limits)
+                        "no formation closes in at any anchor" + (f", {grid.message}" if grid is not None else "")
+                        + ", and no evader certificate either", dict(timings), stats, limits)
     # the pursuers cap themselves at this game's speed (and the model's acceleration and creep), so
     # the strategy also wins in every faster or more agile game (docs/model.md section 3)
     caps = getattr(model, "caps", None) or Caps(game.pursuer_speed)
     tolerates = getattr(model, "tolerates", None) or Tolerances()
     with timings("hub"):
-        if syn.hub is not None:
+        if grid is not None and grid.success:
+            strategy = grid.strategy
+            message = f"pursuers win from every start: {grid.message} is a node at every anchor"
+        elif syn.hub is not None:
             hub, roots = _hub_roots(syn, syn.hub)
             strategy = export_strategy(syn, roots, hub, caps, tolerates)
             message = f"pursuers win from every start: hub '{labels[syn.hub]}' is a node at every anchor"
@@ -286,7 +295,7 @@ def _pursuer_side(game, method, tol, max_rounds, lanes, model, checker, limits, 
             strategy = export_strategy(syn, [(i, range(game.pursuers)) for i in range(len(syn.nodes))], caps=caps,
                                        tolerates=tolerates)
             message = (f"no hub found in {syn.rounds} rounds; the strategy wins only from its own "
-                       f"{len(strategy.nodes)} nodes")
+                       f"{len(strategy.nodes)} nodes" + (f"; {grid.message}" if grid is not None else ""))
     with timings("check"):
         report = checker(game, strategy)
     if not report.ok:

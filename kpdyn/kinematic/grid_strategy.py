@@ -1,0 +1,252 @@
+"""A pursuer strategy for one pursuer on any layout, from an attractor on a grid of positions.
+
+The hub strategies of `synthesis` grow from formations, so an anchor where no formation blocks
+every lane (an interior anchor, or a wide corner for one slow pursuer) never gets a node. Here
+every point of a square grid (cell side `h`) is a candidate node at every anchor, and the anchor
+itself is one too (the pursuer there captures). Ranks grow in rounds:
+
+- rank 0: the pursuer captures (within `r`), or blocks every lane out of the anchor;
+- in round `R` a point `x` joins by a move to a grid neighbour `y` (or to the anchor) ranked
+  earlier: each lane out of the anchor is held at both ends of the move (convex region), or
+  answered from `x` with the move's length to spare by a node of an earlier round at its target
+  (so the same node lies within `v_p T` of both ends).
+
+Responses come from a Euclidean distance transform of each anchor's ranked points per round.
+A grid point ranked at every anchor is a hub. The strategy exported from it replaces chains of
+neighbour moves by the longest straight moves that stay valid, and is certified by the
+independent `checker.check_strategy` like every other pursuer verdict.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy import ndimage
+
+from ..errors import InvalidInputError
+from ..game import Game
+from ..numerics import MARGIN_TOL
+from ._grid_strategy_kernels import grow_round
+from .regions import lane_set, margins
+from .strategy import Caps, Responses, Strategy, StrategyNode
+
+__all__ = ["GridStrategyResult", "grid_strategy", "DEFAULT_RELATIVE_H"]
+
+DEFAULT_RELATIVE_H = 0.004  # cell side / layout diameter
+MARGIN = 0.1  # the grid covers the anchors' bounding box grown by this fraction of the diameter
+
+
+@dataclass(frozen=True)
+class GridStrategyResult:
+    """`strategy` (with a hub) iff `success`; `stats`: grid size, rounds, ranked points, nodes."""
+
+    success: bool
+    message: str
+    strategy: Strategy | None
+    stats: dict = field(default_factory=dict)
+
+
+class _Attractor:
+    """Ranked grid points per anchor; the capture point of anchor `s` has id `N + s`."""
+
+    def __init__(self, game: Game, h: float, tol: float):
+        layout = game.layout
+        self.game, self.h, self.n = game, h, layout.n
+        p = layout.anchors
+        pad = MARGIN * layout.scale
+        lo, hi = p.min(axis=0) - pad, p.max(axis=0) + pad
+        self.nx, self.ny = (int(math.ceil((hi - lo)[i] / h)) + 1 for i in (0, 1))
+        gx, gy = lo[0] + h * np.arange(self.nx), lo[1] + h * np.arange(self.ny)
+        self.points = np.stack(np.meshgrid(gx, gy), -1).reshape(-1, 2)  # row-major: id = iy * nx + ix
+        self.N = len(self.points)
+        self.delta = tol * layout.scale
+        self.lanes = [lane_set(game, layout.lanes_from(s)) for s in range(self.n)]
+        self.reach = [game.pursuer_speed * ls.lengths / game.evader_speed - self.delta for ls in self.lanes]
+        self.held, self.capture_held = [], []
+        self.rank = np.full((self.n, self.N), -1, dtype=np.int64)
+        self.parent = np.full((self.n, self.N), -1, dtype=np.int64)
+        self.round = np.full((self.n, self.N), -1, dtype=np.int64)
+        r = game.capture_radius
+        for s in range(self.n):
+            L = len(self.lanes[s])
+            if L > 63:
+                raise InvalidInputError(f"the grid strategy handles at most 64 anchors, got {self.n}")
+            bits = (np.int64(1) << np.arange(L, dtype=np.int64))
+            held = ((margins(self.lanes[s], self.points) >= self.delta) * bits).sum(axis=1).astype(np.int64)
+            self.held.append(held)
+            self.capture_held.append(np.int64(bits.sum()))  # a move ending in capture holds what its start holds
+            dist = np.hypot(*(self.points - p[s]).T)
+            zero = (held == bits.sum()) | (dist <= r * (1 - 1e-9))
+            self.rank[s, zero] = 0
+            self.round[s, zero] = 0
+        self.nearest = []  # per round: (n, N) id of the nearest earlier node at each anchor
+        self.base = 1
+
+    def _distances(self):
+        """Per anchor: distance from every point to its nearest ranked node and that node's id."""
+        dist, near = np.empty((self.n, self.N)), np.empty((self.n, self.N), dtype=np.int64)
+        p = self.game.layout.anchors
+        for t in range(self.n):
+            cap = np.hypot(*(self.points - p[t]).T)
+            ranked = (self.rank[t] >= 0).reshape(self.ny, self.nx)
+            if ranked.any():
+                d, (iy, ix) = ndimage.distance_transform_edt(~ranked, sampling=self.h, return_indices=True)
+                d, ids = d.ravel(), (iy * self.nx + ix).ravel()
+                use_cap = cap < d
+                dist[t], near[t] = np.where(use_cap, cap, d), np.where(use_cap, self.N + t, ids)
+            else:
+                dist[t], near[t] = cap, self.N + t
+        return dist, near
+
+    def grow(self, rounds: int) -> int:
+        """Up to `rounds` rounds; stops once a grid point is ranked at every anchor. Returns rounds run."""
+        p = self.game.layout.anchors
+        done = 0
+        for R in range(1, rounds + 1):
+            if self.hub() is not None:
+                break
+            dist, near = self._distances()
+            self.nearest.append(near)
+            added = 0
+            base = self.base
+            top = base
+            for s in range(self.n):
+                ls = self.lanes[s]
+                slack = np.ascontiguousarray(self.reach[s][:, None] - dist[ls.targets])
+                cap_d = np.hypot(*(self.points - p[s]).T)
+                seeds = np.flatnonzero(self.rank[s] < 0)  # any point may walk straight in to capture
+                before = self.rank[s].copy()
+                added += grow_round(self.rank[s], self.parent[s], self.held[s], slack, base, self.ny, self.nx, self.h,
+                                    self.delta, len(ls), seeds, cap_d[seeds], self.capture_held[s], self.N + s)
+                new = (before < 0) & (self.rank[s] >= 0)
+                self.round[s, new] = R
+                if new.any():
+                    top = max(top, int(self.rank[s, new].max()))
+            self.base = top + 1
+            done = R
+            if not added:
+                break
+        return done
+
+    def hub(self):
+        """The grid point ranked at every anchor with the least largest rank, or None."""
+        ok = (self.rank >= 0).all(axis=0)
+        if not ok.any():
+            return None
+        ids = np.flatnonzero(ok)
+        return int(ids[np.argmin(self.rank[:, ids].max(axis=0))])
+
+
+class _Exporter:
+    """Strategy nodes reachable from the hub, with chains of neighbour moves cut short."""
+
+    def __init__(self, att: _Attractor):
+        self.att = att
+        self.index: dict[tuple[int, int], int] = {}
+        self.nodes: list = []
+        self.todo: list[tuple[int, int]] = []
+
+    def position(self, s: int, q: int) -> np.ndarray:
+        att = self.att
+        return att.game.layout.anchors[q - att.N] if q >= att.N else att.points[q]
+
+    def rank(self, s: int, q: int) -> int:
+        return 0 if q >= self.att.N else int(self.att.rank[s, q])
+
+    def visit(self, s: int, q: int) -> int:
+        key = (s, q)
+        if key not in self.index:
+            self.index[key] = len(self.nodes)
+            self.nodes.append(None)
+            self.todo.append(key)
+        return self.index[key]
+
+    def held(self, s: int, q: int) -> np.ndarray:
+        """Lanes out of `s` held at point `q`: all of them at the capture point (the move ends in capture)."""
+        if q >= self.att.N:
+            return np.ones(len(self.att.lanes[s]), dtype=bool)
+        return margins(self.att.lanes[s], self.att.points[q][None, :])[0] >= self.att.delta
+
+    def edges(self, s: int, q: int, y: int):
+        """Responses `{target: point id}` for the move `q -> y` at `s`, or None if some lane has none."""
+        att = self.att
+        x, yp = self.position(s, q), self.position(s, y)
+        held = self.held(s, q) & self.held(s, y)
+        near = att.nearest[att.round[s, q] - 1]
+        ls = att.lanes[s]
+        out = {}
+        for l, t in enumerate(ls.targets):
+            if held[l]:
+                continue
+            for end in (q, y) if y < att.N else (q,):  # the node nearest either end
+                z = int(near[t, end])
+                zp = self.position(t, z)
+                if max(math.dist(x, zp), math.dist(yp, zp)) <= att.reach[s][l]:
+                    out[int(t)] = z
+                    break
+            else:
+                return None
+        return out
+
+    def build(self, hub: int) -> list[StrategyNode]:
+        att = self.att
+        for s in range(att.n):
+            self.visit(s, hub)
+        done = 0
+        while done < len(self.todo):
+            s, q = self.todo[done]
+            done += 1
+            rank = self.rank(s, q)
+            if rank == 0:
+                self.nodes[self.index[(s, q)]] = StrategyNode(s, self.position(s, q)[None, :], 0, None, Responses())
+                continue
+            chain = [int(att.parent[s, q])]
+            while chain[-1] < att.N and self.rank(s, chain[-1]) > 0:
+                chain.append(int(att.parent[s, chain[-1]]))
+            y, responses = chain[0], self.edges(s, q, chain[0])
+            step = 1
+            while step < len(chain):  # the farthest ancestor a straight move reaches, tried at doubling steps
+                far = chain[min(2 * step, len(chain)) - 1]
+                got = self.edges(s, q, far)
+                if got is None:
+                    break
+                y, responses = far, got
+                step *= 2
+            if responses is None:  # cannot happen: the neighbour move was valid when it was ranked
+                raise RuntimeError(f"grid strategy: point {q} at anchor {s} lost its move")
+            self.nodes[self.index[(s, q)]] = StrategyNode(
+                s, self.position(s, q)[None, :], rank, self.visit(s, y),
+                Responses({t: self.visit(t, z) for t, z in responses.items()}))
+        return self.nodes
+
+
+def grid_strategy(game: Game, *, h: float | None = None, tol: float = MARGIN_TOL, max_rounds: int = 64,
+                  caps: Caps | None = None) -> GridStrategyResult:
+    """A hub strategy for one pursuer from the grid attractor (see the module docstring), or why not.
+
+    `h`: cell side (distance units; default `DEFAULT_RELATIVE_H` of the layout diameter); `tol`
+    (relative to the diameter): the least blocking margin and the reach slack; `max_rounds`: rounds
+    of passes. The strategy is not checked here (`solve` checks it).
+    """
+    if game.pursuers != 1:
+        raise InvalidInputError(f"the grid strategy is for one pursuer, got pursuers = {game.pursuers}")
+    h = DEFAULT_RELATIVE_H * game.layout.scale if h is None else h
+    if not (isinstance(h, (int, float)) and math.isfinite(h) and h > 0):
+        raise InvalidInputError(f"h must be a finite number > 0 (distance), got {h!r}")
+    start = time.perf_counter()
+    att = _Attractor(game, float(h), tol)
+    rounds = att.grow(max_rounds)
+    stats = {"grid points": att.N, "rounds": rounds, "ranked": int((att.rank >= 0).sum()),
+             "grow seconds": time.perf_counter() - start}
+    hub = att.hub()
+    if hub is None:
+        return GridStrategyResult(False, f"no grid point (h = {h:.3g}) wins at every anchor after {rounds} rounds",
+                                  None, stats)
+    nodes = _Exporter(att).build(hub)
+    stats.update(nodes=len(nodes), seconds=time.perf_counter() - start)
+    strategy = Strategy(tuple(nodes), att.points[hub][None, :], caps or Caps(game.pursuer_speed))
+    return GridStrategyResult(True, f"grid hub at {np.round(att.points[hub], 4).tolist()} (h = {h:.3g})", strategy,
+                              stats)
