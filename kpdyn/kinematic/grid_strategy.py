@@ -33,7 +33,7 @@ from ._grid_strategy_kernels import grow_round
 from .regions import lane_set, margins
 from .strategy import Caps, Responses, Strategy, StrategyNode
 
-__all__ = ["GridStrategyResult", "grid_strategy", "DEFAULT_RELATIVE_H"]
+__all__ = ["GridStrategyResult", "grid_strategy", "with_idle_pursuers", "DEFAULT_RELATIVE_H"]
 
 DEFAULT_RELATIVE_H = 0.004  # cell side / layout diameter
 MARGIN = 0.1  # the grid covers the anchors' bounding box grown by this fraction of the diameter
@@ -250,3 +250,17 @@ def grid_strategy(game: Game, *, h: float | None = None, tol: float = MARGIN_TOL
     strategy = Strategy(tuple(nodes), att.points[hub][None, :], caps or Caps(game.pursuer_speed))
     return GridStrategyResult(True, f"grid hub at {np.round(att.points[hub], 4).tolist()} (h = {h:.3g})", strategy,
                               stats)
+
+
+def with_idle_pursuers(strategy: Strategy, pursuers: int) -> Strategy:
+    """A one-pursuer hub strategy for `pursuers >= 1`: pursuer 0 plays it, the others wait at the hub.
+
+    More pursuers can only help: the idle ones never move, so every move, hold and response of
+    pursuer 0 stays as it was. The hub is every pursuer at the one-pursuer hub.
+    """
+    if strategy.hub is None or strategy.hub.shape != (1, 2):
+        raise InvalidInputError("with_idle_pursuers needs a one-pursuer strategy with a hub")
+    idle = np.repeat(strategy.hub, pursuers - 1, axis=0)
+    nodes = tuple(StrategyNode(nd.anchor, np.vstack([nd.positions, idle]), nd.rank, nd.reposition, nd.responses)
+                  for nd in strategy.nodes)
+    return Strategy(nodes, np.repeat(strategy.hub, pursuers, axis=0), strategy.caps, strategy.tolerates)

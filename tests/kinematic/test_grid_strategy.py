@@ -134,3 +134,18 @@ def test_bad_input_is_named():
         grid_strategy(kpdyn.Game(SEED_101, 1, K), h=-1.0)
     with pytest.raises(InvalidInputError, match="h must be"):
         grid_strategy(kpdyn.Game(SEED_101, 1, K), h=math.nan)
+
+
+def test_two_pursuers_win_where_one_does_one_playing_the_grid_strategy_the_other_waiting(won):
+    game, result = won
+    sol = kpdyn.solve(kpdyn.Game(SEED_101, 2, K), evader="none")
+    assert sol.outcome == kpdyn.Outcome.PURSUERS and "1 wait there" in sol.message
+    strategy = sol.strategy
+    assert strategy.hub.shape == (2, 2) and np.allclose(strategy.hub, result.strategy.hub[0])
+    assert all(np.allclose(node.positions[1], strategy.hub[1]) for node in strategy.nodes)
+    assert check_strategy(sol.game, strategy).ok
+    tl = simulate(sol.game, strategy, AdversarialEvader(2, 2), start_anchor=4, max_passes=100)
+    assert tl.captured
+    with pytest.raises(InvalidInputError, match="one-pursuer strategy with a hub"):
+        from kpdyn.kinematic.grid_strategy import with_idle_pursuers
+        with_idle_pursuers(strategy, 3)
