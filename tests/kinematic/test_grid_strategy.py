@@ -149,3 +149,13 @@ def test_two_pursuers_win_where_one_does_one_playing_the_grid_strategy_the_other
     with pytest.raises(InvalidInputError, match="one-pursuer strategy with a hub"):
         from kpdyn.kinematic.grid_strategy import with_idle_pursuers
         with_idle_pursuers(strategy, 3)
+
+
+def test_a_saved_grid_win_loads_and_rechecks(tmp_path):
+    from kpdyn.persistence import load, read, save
+    from kpdyn.recheck import recheck
+    sol = kpdyn.solve(kpdyn.Game(SEED_101, 1, K), evader="none")
+    path = save(sol, tmp_path / "grid.json")
+    again = load(path)
+    assert again.outcome == kpdyn.Outcome.PURSUERS and len(again.strategy.nodes) == len(sol.strategy.nodes)
+    assert recheck(read(path)).ok
