@@ -1,4 +1,5 @@
-"""A pursuer strategy for one pursuer on any layout, from an attractor on a grid of positions.
+"""Pursuer strategies for any layout from an attractor on a grid of positions: one pursuer moves,
+any others stand guard.
 
 The hub strategies of `synthesis` grow from formations, so an anchor where no formation blocks
 every lane (an interior anchor, or a wide corner for one slow pursuer) never gets a node. Here
@@ -11,7 +12,9 @@ itself is one too (the pursuer there captures). Ranks grow in rounds:
   answered from `x` with the move's length to spare by a node of an earlier round at its target
   (so the same node lies within `v_p T` of both ends).
 
-Responses come from a Euclidean distance transform of each anchor's ranked points per round.
+With more pursuers, the others stand still at guard posts (anchors: a guard there holds every
+lane into it, and catches the ball resting there), which is the same computation with the lanes
+they hold added. Responses come from a Euclidean distance transform of each anchor's ranked points per round.
 A grid point ranked at every anchor is a hub. The strategy exported from it replaces chains of
 neighbour moves by the longest straight moves that stay valid, and is certified by the
 independent `checker.check_strategy` like every other pursuer verdict.
@@ -19,6 +22,7 @@ independent `checker.check_strategy` like every other pursuer verdict.
 
 from __future__ import annotations
 
+import itertools
 import math
 import time
 from dataclasses import dataclass, field
@@ -33,10 +37,13 @@ from ._grid_strategy_kernels import grow_round
 from .regions import lane_set, margins
 from .strategy import Caps, Responses, Strategy, StrategyNode
 
-__all__ = ["GridStrategyResult", "grid_strategy", "with_idle_pursuers", "DEFAULT_RELATIVE_H"]
+__all__ = ["GridStrategyResult", "grid_strategy", "with_idle_pursuers", "search_grid_strategies", "DEFAULT_RELATIVE_H",
+           "MAX_GUARD_SETS"]
 
 DEFAULT_RELATIVE_H = 0.004  # cell side / layout diameter
 MARGIN = 0.1  # the grid covers the anchors' bounding box grown by this fraction of the diameter
+MAX_GUARD_SETS = 24  # anchor sets tried as guard posts with m > 1 (on a grid twice as coarse)
+GUARD_GRID = 12  # with m = 2, then guard posts on a GUARD_GRID^2 lattice over the anchors' box (4x as coarse)
 
 
 @dataclass(frozen=True)
@@ -52,7 +59,7 @@ class GridStrategyResult:
 class _Attractor:
     """Ranked grid points per anchor; the capture point of anchor `s` has id `N + s`."""
 
-    def __init__(self, game: Game, h: float, tol: float):
+    def __init__(self, game: Game, h: float, tol: float, guards: np.ndarray):
         layout = game.layout
         self.game, self.h, self.n = game, h, layout.n
         p = layout.anchors
@@ -62,10 +69,11 @@ class _Attractor:
         gx, gy = lo[0] + h * np.arange(self.nx), lo[1] + h * np.arange(self.ny)
         self.points = np.stack(np.meshgrid(gx, gy), -1).reshape(-1, 2)  # row-major: id = iy * nx + ix
         self.N = len(self.points)
+        self.guards = guards
         self.delta = tol * layout.scale
         self.lanes = [lane_set(game, layout.lanes_from(s)) for s in range(self.n)]
         self.reach = [game.pursuer_speed * ls.lengths / game.evader_speed - self.delta for ls in self.lanes]
-        self.held, self.capture_held = [], []
+        self.held, self.capture_held, self.guarded = [], [], []
         self.rank = np.full((self.n, self.N), -1, dtype=np.int64)
         self.parent = np.full((self.n, self.N), -1, dtype=np.int64)
         self.round = np.full((self.n, self.N), -1, dtype=np.int64)
@@ -75,11 +83,15 @@ class _Attractor:
             if L > 63:
                 raise InvalidInputError(f"the grid strategy handles at most 64 anchors, got {self.n}")
             bits = (np.int64(1) << np.arange(L, dtype=np.int64))
-            held = ((margins(self.lanes[s], self.points) >= self.delta) * bits).sum(axis=1).astype(np.int64)
+            # the guards stand still, so a lane a guard blocks is held throughout, wherever the mover is
+            guarded = ((margins(self.lanes[s], guards) >= self.delta).any(axis=0) * bits).sum()
+            held = ((margins(self.lanes[s], self.points) >= self.delta) * bits).sum(axis=1).astype(np.int64) | guarded
             self.held.append(held)
+            self.guarded.append(np.int64(guarded))
             self.capture_held.append(np.int64(bits.sum()))  # a move ending in capture holds what its start holds
             dist = np.hypot(*(self.points - p[s]).T)
-            zero = (held == bits.sum()) | (dist <= r * (1 - 1e-9))
+            caught = bool(len(guards)) and np.hypot(*(guards - p[s]).T).min() <= r
+            zero = (held == bits.sum()) | (dist <= r * (1 - 1e-9)) | caught
             self.rank[s, zero] = 0
             self.round[s, zero] = 0
         self.nearest = []  # per round: (n, N) id of the nearest earlier node at each anchor
@@ -153,6 +165,10 @@ class _Exporter:
         att = self.att
         return att.game.layout.anchors[q - att.N] if q >= att.N else att.points[q]
 
+    def where(self, s: int, q: int) -> np.ndarray:
+        """The configuration of point `q`: the mover there, the guards where they stand."""
+        return np.vstack([self.position(s, q)[None, :], self.att.guards])
+
     def rank(self, s: int, q: int) -> int:
         return 0 if q >= self.att.N else int(self.att.rank[s, q])
 
@@ -166,9 +182,11 @@ class _Exporter:
 
     def held(self, s: int, q: int) -> np.ndarray:
         """Lanes out of `s` held at point `q`: all of them at the capture point (the move ends in capture)."""
-        if q >= self.att.N:
-            return np.ones(len(self.att.lanes[s]), dtype=bool)
-        return margins(self.att.lanes[s], self.att.points[q][None, :])[0] >= self.att.delta
+        att = self.att
+        if q >= att.N:
+            return np.ones(len(att.lanes[s]), dtype=bool)
+        guarded = (att.guarded[s] >> np.arange(len(att.lanes[s]))) & 1
+        return (margins(att.lanes[s], att.points[q][None, :])[0] >= att.delta) | guarded.astype(bool)
 
     def edges(self, s: int, q: int, y: int):
         """Responses `{target: point id}` for the move `q -> y` at `s`, or None if some lane has none."""
@@ -201,7 +219,7 @@ class _Exporter:
             done += 1
             rank = self.rank(s, q)
             if rank == 0:
-                self.nodes[self.index[(s, q)]] = StrategyNode(s, self.position(s, q)[None, :], 0, None, Responses())
+                self.nodes[self.index[(s, q)]] = StrategyNode(s, self.where(s, q), 0, None, Responses())
                 continue
             chain = [int(att.parent[s, q])]
             while chain[-1] < att.N and self.rank(s, chain[-1]) > 0:
@@ -218,38 +236,45 @@ class _Exporter:
             if responses is None:  # cannot happen: the neighbour move was valid when it was ranked
                 raise RuntimeError(f"grid strategy: point {q} at anchor {s} lost its move")
             self.nodes[self.index[(s, q)]] = StrategyNode(
-                s, self.position(s, q)[None, :], rank, self.visit(s, y),
+                s, self.where(s, q), rank, self.visit(s, y),
                 Responses({t: self.visit(t, z) for t, z in responses.items()}))
         return self.nodes
 
 
 def grid_strategy(game: Game, *, h: float | None = None, tol: float = MARGIN_TOL, max_rounds: int = 64,
-                  caps: Caps | None = None) -> GridStrategyResult:
-    """A hub strategy for one pursuer from the grid attractor (see the module docstring), or why not.
+                  caps: Caps | None = None, guards=None) -> GridStrategyResult:
+    """A hub strategy from the grid attractor (see the module docstring), or why not.
 
-    `h`: cell side (distance units; default `DEFAULT_RELATIVE_H` of the layout diameter); `tol`
-    (relative to the diameter): the least blocking margin and the reach slack; `max_rounds`: rounds
-    of passes. The strategy is not checked here (`solve` checks it).
+    One pursuer moves; with `m > 1` the other `m - 1` stand still at `guards` (`(m - 1, 2)`,
+    distance units) all game long, holding every lane whose region holds them (a guard at an
+    anchor holds every lane into it). `h`: cell side (distance units; default
+    `DEFAULT_RELATIVE_H` of the layout diameter); `tol` (relative to the diameter): the least
+    blocking margin and the reach slack; `max_rounds`: rounds of passes. The strategy is not
+    checked here (`solve` checks it).
     """
-    if game.pursuers != 1:
-        raise InvalidInputError(f"the grid strategy is for one pursuer, got pursuers = {game.pursuers}")
+    m = game.pursuers
+    guards = np.zeros((0, 2)) if guards is None else np.asarray(guards, dtype=float)
+    if guards.shape != (m - 1, 2) or not np.all(np.isfinite(guards)):
+        raise InvalidInputError(f"guards must be {m - 1} finite points (one per pursuer but the mover), "
+                                f"got shape {guards.shape}")
     h = DEFAULT_RELATIVE_H * game.layout.scale if h is None else h
     if not (isinstance(h, (int, float)) and math.isfinite(h) and h > 0):
         raise InvalidInputError(f"h must be a finite number > 0 (distance), got {h!r}")
     start = time.perf_counter()
-    att = _Attractor(game, float(h), tol)
+    att = _Attractor(game, float(h), tol, guards)
     rounds = att.grow(max_rounds)
     stats = {"grid points": att.N, "rounds": rounds, "ranked": int((att.rank >= 0).sum()),
              "grow seconds": time.perf_counter() - start}
     hub = att.hub()
+    where = f" with guards at {np.round(guards, 4).tolist()}" if m > 1 else ""
     if hub is None:
-        return GridStrategyResult(False, f"no grid point (h = {h:.3g}) wins at every anchor after {rounds} rounds",
-                                  None, stats)
+        return GridStrategyResult(False, f"no grid point (h = {h:.3g}) wins at every anchor after {rounds} "
+                                  f"rounds{where}", None, stats)
     nodes = _Exporter(att).build(hub)
     stats.update(nodes=len(nodes), seconds=time.perf_counter() - start)
-    strategy = Strategy(tuple(nodes), att.points[hub][None, :], caps or Caps(game.pursuer_speed))
-    return GridStrategyResult(True, f"grid hub at {np.round(att.points[hub], 4).tolist()} (h = {h:.3g})", strategy,
-                              stats)
+    strategy = Strategy(tuple(nodes), np.vstack([att.points[hub][None, :], guards]), caps or Caps(game.pursuer_speed))
+    return GridStrategyResult(True, f"grid hub at {np.round(att.points[hub], 4).tolist()} (h = {h:.3g}){where}",
+                              strategy, stats)
 
 
 def with_idle_pursuers(strategy: Strategy, pursuers: int) -> Strategy:
@@ -264,3 +289,33 @@ def with_idle_pursuers(strategy: Strategy, pursuers: int) -> Strategy:
     nodes = tuple(StrategyNode(nd.anchor, np.vstack([nd.positions, idle]), nd.rank, nd.reposition, nd.responses)
                   for nd in strategy.nodes)
     return Strategy(nodes, np.repeat(strategy.hub, pursuers, axis=0), strategy.caps, strategy.tolerates)
+
+
+def search_grid_strategies(game: Game, *, tol: float = MARGIN_TOL) -> GridStrategyResult:
+    """The first grid strategy found for `game`: one pursuer alone (the others, if any, wait at its
+    hub), then with `m > 1` the others as guards at each set of `m - 1` anchors (at most
+    `MAX_GUARD_SETS` sets, on a grid of twice the default cell side), then with `m = 2` the guard
+    at each point of a `GUARD_GRID` x `GUARD_GRID` lattice over the anchors' bounding box (on a
+    grid of four times the default cell side: about 2 s for six anchors)."""
+    one = Game(game.layout, 1, game.pursuer_speed, game.evader_speed, game.capture_radius, game.evader_waits)
+    result = grid_strategy(one, tol=tol)
+    m = game.pursuers
+    if result.success or m == 1:
+        strategy = with_idle_pursuers(result.strategy, m) if result.success and m > 1 else result.strategy
+        note = f" (one pursuer plays it, {m - 1} wait there)" if m > 1 else ""
+        return GridStrategyResult(result.success, result.message + note, strategy, result.stats)
+    p, scale, tried = game.layout.anchors, game.layout.scale, 0
+    posts = [(p[list(c)], 2) for c in itertools.islice(itertools.combinations(range(game.layout.n), m - 1),
+                                                         MAX_GUARD_SETS)]
+    if m == 2:
+        lo, hi = p.min(axis=0), p.max(axis=0)
+        lattice = np.stack(np.meshgrid(np.linspace(lo[0], hi[0], GUARD_GRID), np.linspace(lo[1], hi[1], GUARD_GRID)),
+                           -1).reshape(-1, 1, 2)
+        posts += [(q, 4) for q in lattice]
+    for guards, coarse in posts:
+        tried += 1
+        guarded = grid_strategy(game, tol=tol, guards=guards, h=coarse * DEFAULT_RELATIVE_H * scale)
+        if guarded.success:
+            return GridStrategyResult(True, guarded.message, guarded.strategy, {**guarded.stats, "guard sets tried": tried})
+    return GridStrategyResult(False, result.message + f"; nor with guards at {tried} post(s)", None,
+                              {**result.stats, "guard sets tried": tried})

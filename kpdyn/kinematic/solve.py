@@ -17,7 +17,7 @@ from .checker import CheckReport, check_strategy
 from .evader import EvaderCertificate
 from .evader_verdict import angular_certificate, check_evader_method, grid_certificate
 from .formations import GroupCache
-from .grid_strategy import grid_strategy, with_idle_pursuers
+from .grid_strategy import search_grid_strategies
 from .paper import paper_catalog
 from .strategy import Caps, Strategy, Tolerances, export_strategy
 from .synthesis import synthesise
@@ -272,11 +272,8 @@ def _pursuer_side(game, method, tol, max_rounds, lanes, model, checker, limits, 
              "line searches": syn.line_searches, "group solves": cache.solves}
     grid = None
     if syn.hub is None and model is None and method == "general":
-        # formations miss anchors where no one point blocks every lane; with m > 1 one pursuer plays
-        # the grid strategy and the others wait at its hub
-        with timings("grid strategy"):
-            grid = grid_strategy(Game(game.layout, 1, game.pursuer_speed, game.evader_speed, game.capture_radius,
-                                      game.evader_waits), tol=tol)
+        with timings("grid strategy"):  # formations miss anchors where no one point blocks every lane
+            grid = search_grid_strategies(game, tol=tol)
         stats.update({f"grid {key}": value for key, value in grid.stats.items()})
     if not syn.nodes and not (grid is not None and grid.success):
         return Solution(game, Outcome.UNDECIDED, method, None, None, None,
@@ -288,9 +285,8 @@ def _pursuer_side(game, method, tol, max_rounds, lanes, model, checker, limits, 
     tolerates = getattr(model, "tolerates", None) or Tolerances()
     with timings("hub"):
         if grid is not None and grid.success:
-            strategy = with_idle_pursuers(grid.strategy, game.pursuers)
-            message = (f"pursuers win from every start: {grid.message} is a node at every anchor"
-                       + (f" (one pursuer plays it, {game.pursuers - 1} wait there)" if game.pursuers > 1 else ""))
+            strategy = grid.strategy
+            message = f"pursuers win from every start: {grid.message}"
         elif syn.hub is not None:
             hub, roots = _hub_roots(syn, syn.hub)
             strategy = export_strategy(syn, roots, hub, caps, tolerates)

@@ -128,8 +128,6 @@ def test_a_move_ending_in_capture_holds_the_lanes_its_start_holds():
 
 
 def test_bad_input_is_named():
-    with pytest.raises(InvalidInputError, match="one pursuer"):
-        grid_strategy(kpdyn.Game(SEED_101, 2, K))
     with pytest.raises(InvalidInputError, match="h must be"):
         grid_strategy(kpdyn.Game(SEED_101, 1, K), h=-1.0)
     with pytest.raises(InvalidInputError, match="h must be"):
@@ -159,3 +157,36 @@ def test_a_saved_grid_win_loads_and_rechecks(tmp_path):
     again = load(path)
     assert again.outcome == kpdyn.Outcome.PURSUERS and len(again.strategy.nodes) == len(sol.strategy.nodes)
     assert recheck(read(path)).ok
+
+
+def test_a_guard_lets_two_pursuers_win_far_below_one():
+    """At k = 0.45 one pursuer loses (the grid evader certificate holds up to 0.59), but with the
+    second standing still where it holds lanes (here at an anchor: every lane into it), the mover wins."""
+    game = kpdyn.Game(SEED_101, 2, 0.45)
+    sol = kpdyn.solve(game, evader="none")
+    assert sol.outcome == kpdyn.Outcome.PURSUERS and "with guards at" in sol.message
+    strategy = sol.strategy
+    post = strategy.hub[1]
+    assert all(np.allclose(node.positions[1], post) for node in strategy.nodes)
+    assert check_strategy(game, strategy).ok
+    for start in range(6):
+        assert simulate(game, strategy, AdversarialEvader(2, 2), start_anchor=start, max_passes=100).captured
+    capped = dataclasses.replace(strategy, caps=Caps(0.3))
+    assert not check_strategy(game.with_speed(0.3), capped).ok
+
+
+def test_guards_must_match_the_other_pursuers():
+    with pytest.raises(InvalidInputError, match="guards must be 1 finite points"):
+        grid_strategy(kpdyn.Game(SEED_101, 2, K))
+    with pytest.raises(InvalidInputError, match="guards must be 0 finite points"):
+        grid_strategy(kpdyn.Game(SEED_101, 1, K), guards=[[0.0, 0.0]])
+
+
+def test_a_guard_off_the_anchors_wins_where_guards_at_anchors_do_not():
+    game = kpdyn.Game(SEED_101, 2, 0.34)
+    p = SEED_101.anchors
+    assert not any(grid_strategy(game, guards=p[[s]], h=0.008 * SEED_101.scale).success for s in range(6))
+    sol = kpdyn.solve(game, evader="none")
+    assert sol.outcome == kpdyn.Outcome.PURSUERS
+    assert not any(np.allclose(sol.strategy.hub[1], a) for a in p)
+    assert check_strategy(game, sol.strategy).ok
