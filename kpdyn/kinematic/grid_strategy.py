@@ -7,15 +7,16 @@ every point of a square grid (cell side `h`) is a candidate node at every anchor
 itself is one too (the pursuer there captures). Ranks grow in rounds:
 
 - rank 0: the pursuer captures (within `r`), or blocks every lane out of the anchor;
-- in round `R` a point `x` joins by a move to a grid neighbour `y` (or to the anchor) ranked
-  earlier: each lane out of the anchor is held at both ends of the move (convex region), or
-  answered from `x` with the move's length to spare by a node of an earlier round at its target
-  (so the same node lies within `v_p T` of both ends).
+- in round `R` a point `x` joins by a move to a grid neighbour `y`, or straight in to the anchor,
+  ranked earlier: each lane out of the anchor is held at both ends of the move (convex region;
+  a move into capture holds what its start holds), or answered from one end with the move's
+  length to spare by a node of an earlier round at its target (so the same node lies within
+  `v_p T` of both ends).
 
-With more pursuers, the others stand still at guard posts (anchors: a guard there holds every
-lane into it, and catches the ball resting there), which is the same computation with the lanes
-they hold added. Responses come from a Euclidean distance transform of each anchor's ranked points per round.
-A grid point ranked at every anchor is a hub. The strategy exported from it replaces chains of
+With more pursuers, the others stand still at guard posts (at an anchor a guard holds every lane
+into it, and catches the ball resting there), which is the same computation with the lanes they
+hold added. Responses come from a Euclidean distance transform of each anchor's ranked points per
+round. A grid point ranked at every anchor is a hub. The strategy exported from it replaces chains of
 neighbour moves by the longest straight moves that stay valid, and is certified by the
 independent `checker.check_strategy` like every other pursuer verdict.
 """
