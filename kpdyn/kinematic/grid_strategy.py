@@ -239,7 +239,19 @@ class _Exporter:
             self.nodes[self.index[(s, q)]] = StrategyNode(
                 s, self.where(s, q), rank, self.visit(s, y),
                 Responses({t: self.visit(t, z) for t, z in responses.items()}))
-        return self.nodes
+        return _compact_ranks(self.nodes)
+
+
+def _compact_ranks(nodes: list[StrategyNode]) -> list[StrategyNode]:
+    """The same nodes ranked by their longest path to a rank-0 node: still strictly decreasing along
+    every edge, and no larger than the number of nodes (the grid ranks count neighbour moves)."""
+    rank = [0] * len(nodes)
+    for i in sorted(range(len(nodes)), key=lambda i: nodes[i].rank):
+        nd = nodes[i]
+        if nd.rank > 0:
+            below = [nd.reposition, *nd.responses.values()]
+            rank[i] = 1 + max(rank[j] for j in below)
+    return [StrategyNode(nd.anchor, nd.positions, rank[i], nd.reposition, nd.responses) for i, nd in enumerate(nodes)]
 
 
 def grid_strategy(game: Game, *, h: float | None = None, tol: float = MARGIN_TOL, max_rounds: int = 64,
@@ -292,14 +304,15 @@ def with_idle_pursuers(strategy: Strategy, pursuers: int) -> Strategy:
     return Strategy(nodes, np.repeat(strategy.hub, pursuers, axis=0), strategy.caps, strategy.tolerates)
 
 
-def search_grid_strategies(game: Game, *, tol: float = MARGIN_TOL) -> GridStrategyResult:
+def search_grid_strategies(game: Game, *, tol: float = MARGIN_TOL, max_rounds: int = 64) -> GridStrategyResult:
     """The first grid strategy found for `game`: one pursuer alone (the others, if any, wait at its
     hub), then with `m > 1` the others as guards at each set of `m - 1` anchors (at most
     `MAX_GUARD_SETS` sets, on a grid of twice the default cell side), then with `m = 2` the guard
     at each point of a `GUARD_GRID` x `GUARD_GRID` lattice over the anchors' bounding box (on a
-    grid of four times the default cell side: about 2 s for six anchors)."""
+    grid of four times the default cell side: about 2 s for six anchors). `max_rounds`: rounds of
+    passes of each attractor."""
     one = Game(game.layout, 1, game.pursuer_speed, game.evader_speed, game.capture_radius, game.evader_waits)
-    result = grid_strategy(one, tol=tol)
+    result = grid_strategy(one, tol=tol, max_rounds=max_rounds)
     m = game.pursuers
     if result.success or m == 1:
         strategy = with_idle_pursuers(result.strategy, m) if result.success and m > 1 else result.strategy
@@ -315,7 +328,8 @@ def search_grid_strategies(game: Game, *, tol: float = MARGIN_TOL) -> GridStrate
         posts += [(q, 4) for q in lattice]
     for guards, coarse in posts:
         tried += 1
-        guarded = grid_strategy(game, tol=tol, guards=guards, h=coarse * DEFAULT_RELATIVE_H * scale)
+        guarded = grid_strategy(game, tol=tol, guards=guards, h=coarse * DEFAULT_RELATIVE_H * scale,
+                                max_rounds=max_rounds)
         if guarded.success:
             return GridStrategyResult(True, guarded.message, guarded.strategy, {**guarded.stats, "guard sets tried": tried})
     return GridStrategyResult(False, result.message + f"; nor with guards at {tried} post(s)", None,

@@ -149,7 +149,8 @@ def solve(game: Game, *, method: str = "general", tol: float = MARGIN_TOL, max_r
     `method="general"` grows the strategy from every single-anchor, cut and leaving-set formation
     with exact bottleneck transitions; `method="paper"` uses only the paper's chain of formations
     and its greedy assignment. `tol` (relative to the layout diameter, in (0, 1)) is the least
-    blocking margin; `max_rounds` (>= 1) bounds the rank of the strategy.
+    blocking margin; `max_rounds` (>= 1) bounds the rounds of the synthesis (the rank of its
+    nodes) and of the one-pursuer grid attractor that follows where the synthesis finds no hub.
 
     `evader` picks the evader certificates (`kinematic.evader_verdict`): `"auto"` tries the
     angular one first and, when no pursuer win is certified and `m = 1`, the grid safe set with
@@ -273,7 +274,7 @@ def _pursuer_side(game, method, tol, max_rounds, lanes, model, checker, limits, 
     grid = None
     if syn.hub is None and model is None and method == "general":
         with timings("grid strategy"):  # formations miss anchors where no one point blocks every lane
-            grid = search_grid_strategies(game, tol=tol)
+            grid = search_grid_strategies(game, tol=tol, max_rounds=max_rounds)
         stats.update({f"grid {key}": value for key, value in grid.stats.items()})
     if not syn.nodes and not (grid is not None and grid.success):
         return Solution(game, Outcome.UNDECIDED, method, None, None, None,

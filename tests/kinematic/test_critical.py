@@ -48,6 +48,21 @@ def test_random_irregular_layouts_have_ordered_brackets(seed):
         assert kpdyn.check_strategy(b.high_solution.game, b.high_solution.strategy).ok
 
 
+@pytest.mark.slow
+@pytest.mark.parametrize("seed,m", [(101, 1), (103, 1), (203, 2)])
+def test_random_layouts_of_issue_13_close_within_its_width(seed, m):
+    """Issue 13's target width 0.05 on its random layouts (benchmarks/bench_random_layouts.py),
+    the high a checked hub strategy; 15-30 s each. Before the grid strategy these were 0.41, 0.46
+    and 0.30 wide."""
+    import sys
+    from pathlib import Path
+    sys.path.insert(0, str(Path(__file__).parents[2] / "benchmarks"))
+    from bench_random_layouts import anchors_of, random_layout
+    b = kpdyn.critical_speed(random_layout(seed, anchors_of(seed)), m, tol=1e-3)
+    assert b.high - b.low <= 0.05
+    assert kpdyn.check_strategy(b.high_solution.game, b.high_solution.strategy).ok
+
+
 def test_paper_method_is_certified_too():
     sol = kpdyn.solve(kpdyn.Game(kpdyn.regular_polygon(5), 4, 0.05), method="paper")
     assert sol.outcome == "pursuers" and kpdyn.check_strategy(sol.game, sol.strategy).ok
