@@ -1,0 +1,73 @@
+"""Layout symmetries, and the catalogue solving one lane set per orbit."""
+
+import numpy as np
+import pytest
+
+import kpdyn
+from kpdyn.kinematic.catalog import formation_catalog
+from kpdyn.kinematic.formations import GroupCache
+from kpdyn.kinematic.regions import margins
+from kpdyn.kinematic.symmetry import layout_symmetries
+
+
+@pytest.mark.parametrize("n", [3, 4, 5, 8, 12])
+def test_regular_polygon_has_its_dihedral_group(n):
+    layout = kpdyn.regular_polygon(n).transformed(rotation=0.3, shift=(2.0, -1.0), scale=3.0)
+    found = layout_symmetries(layout)
+    assert len(found) == 2 * n - 1  # every rotation and reflection but the identity
+    assert len({g.perm for g in found}) == 2 * n - 1
+    for g in found:
+        assert np.allclose(g.apply(layout.anchors), layout.anchors[list(g.perm)], atol=1e-12)
+        assert np.allclose(g.matrix @ g.matrix.T, np.eye(2), atol=1e-12)
+
+
+def test_irregular_layouts_have_none_and_a_rectangle_has_three():
+    rng = np.random.default_rng(7)
+    assert layout_symmetries(kpdyn.Layout(rng.uniform(size=(6, 2)))) == []
+    rectangle = kpdyn.Layout([[0, 0], [2, 0], [2, 1], [0, 1]])
+    perms = sorted(g.perm for g in layout_symmetries(rectangle))
+    assert perms == sorted([(1, 0, 3, 2), (3, 2, 1, 0), (2, 3, 0, 1)])  # two mirrors, a half turn
+    nearly = kpdyn.Layout(kpdyn.regular_polygon(5).anchors + np.array([[1e-6, 0]] + [[0, 0]] * 4))
+    assert layout_symmetries(nearly) == []  # 1e-6 of the diameter is a real asymmetry
+
+
+def _catalogue_by_search(game):
+    """The catalogue with every lane set searched: symmetries switched off."""
+    from kpdyn.kinematic import catalog
+
+    saved = catalog.layout_symmetries
+    catalog.layout_symmetries = lambda layout: []
+    try:
+        return formation_catalog(game)
+    finally:
+        catalog.layout_symmetries = saved
+
+
+@pytest.mark.parametrize("n, m, k", [(5, 2, 0.32), (6, 2, 0.45), (7, 3, 0.26), (6, 1, 0.9)])
+def test_catalogue_by_symmetry_equals_the_searched_one(n, m, k):
+    game = kpdyn.Game(kpdyn.regular_polygon(n), pursuers=m, pursuer_speed=k)
+    fast, slow = formation_catalog(game), _catalogue_by_search(game)
+    assert [f.label for f in fast] == [f.label for f in slow]
+    ls = GroupCache(game).lanes
+    index = {(lane.source, lane.target): i for i, lane in enumerate(game.layout.lanes)}
+    for f, g in zip(fast, slow):
+        assert abs(f.margin - g.margin) <= 1e-9 * game.layout.scale
+        # the image is a real formation: each pursuer blocks its group with the stated margin
+        for j, group in enumerate(f.groups):
+            if group:
+                at = margins(ls, f.positions[j])[[index[(l.source, l.target)] for l in group]]
+                assert at.min() >= f.margin - 1e-12
+        assert {l for group in f.groups for l in group} == set(f.lanes)
+
+
+def test_one_search_per_orbit(monkeypatch):
+    """The regular 8-gon's 8 single-anchor sets are one orbit: one partition search, not eight."""
+    from kpdyn.kinematic import catalog
+
+    calls = []
+    search = catalog.formation_for_lanes
+    monkeypatch.setattr(catalog, "formation_for_lanes", lambda *a, **kw: calls.append(kw["label"]) or search(*a, **kw))
+    game = kpdyn.Game(kpdyn.regular_polygon(8), pursuers=3, pursuer_speed=0.45)
+    found = catalog.formations_of(game, "anchor", [(s,) for s in range(8)], GroupCache(game))
+    assert calls == ["anchor 0"]
+    assert [f.label for f in found] == [f"anchor {s}" for s in range(8)]
