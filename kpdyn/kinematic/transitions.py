@@ -16,6 +16,8 @@ from scipy.sparse.csgraph import maximum_bipartite_matching
 
 from kpdyn.errors import InvalidInputError  # a ValueError subclass
 
+from ._assignment_kernels import MAX_DP_PURSUERS, bottleneck_batch_dp, bottleneck_values_dp
+
 __all__ = [
     "distance_matrix",
     "bottleneck_assignment",
@@ -124,6 +126,9 @@ def bottleneck_kernel(starts, targets):
     c = np.hypot(diff[..., 0], diff[..., 1])
     if len(c) <= 5:
         return _enumerated(c)
+    if len(c) <= MAX_DP_PURSUERS:
+        perms, values = bottleneck_batch_dp(starts[None], targets[None])
+        return perms[0], float(values[0])
     return bottleneck_assignment(c)
 
 
@@ -131,9 +136,11 @@ def bottleneck_values(starts, targets):
     """Bottleneck values from one configuration `starts (m, 2)` to many `targets (W, m, 2)`: `(W,)`.
 
     Vectorised enumeration of permutations for `m <= 5` (the same value as `bottleneck_kernel`),
-    else one assignment per target.
+    a compiled dynamic programme over subsets up to `MAX_DP_PURSUERS`, else one assignment per target.
     """
     m = len(starts)
+    if 5 < m <= MAX_DP_PURSUERS:
+        return bottleneck_values_dp(starts, targets)
     if m > 5:
         return np.array([bottleneck_kernel(starts, t)[1] for t in targets])
     perms = _permutations(m)
@@ -147,9 +154,12 @@ def bottleneck_batch(starts, targets):
     """`bottleneck_kernel` for many pairs: `starts, targets (B, m, 2)` -> `(perms (B, m), values (B,))`.
 
     Vectorised enumeration for `m <= 5`, with the kernel's tie rule (least sum among the optimal
-    permutations); else one assignment per pair.
+    permutations); a compiled dynamic programme over subsets up to `MAX_DP_PURSUERS`, with the same
+    tie rule; else one assignment per pair.
     """
     B, m = starts.shape[:2]
+    if 5 < m <= MAX_DP_PURSUERS:
+        return bottleneck_batch_dp(starts, targets)
     if m > 5:
         out = [bottleneck_kernel(a, b) for a, b in zip(starts, targets)]
         return (np.array([p for p, _ in out], dtype=np.intp).reshape(B, m),

@@ -202,3 +202,25 @@ def test_batched_bottleneck_matches_the_kernel_pair_by_pair(m, seed, grid):
         if m <= 5:  # the enumeration's tie rule; beyond it any optimal assignment will do
             assert list(p) == list(kp)
         assert np.hypot(*(a - b[p]).T).max() == pytest.approx(kv, abs=1e-15)
+
+
+@settings(derandomize=True, max_examples=40, deadline=None)
+@given(st.integers(6, 8), st.integers(0, 10_000), st.booleans())
+def test_subset_programme_equals_every_permutation(m, seed, grid):
+    """Past 5 pursuers: the least bottleneck over all m! permutations, and among those the least sum."""
+    from kpdyn.kinematic._assignment_kernels import bottleneck_batch_dp, bottleneck_values_dp
+
+    rng = np.random.default_rng(seed)
+    draw = (lambda shape: rng.integers(0, 3, shape).astype(float)) if grid else (lambda shape: rng.uniform(-1, 1, shape))
+    starts, targets = draw((3, m, 2)), draw((3, m, 2))
+    perms, values = bottleneck_batch_dp(starts, targets)
+    for a, b, p, v in zip(starts, targets, perms, values):
+        c = np.hypot(*(a[:, None, :] - b[None, :, :]).transpose(2, 0, 1))  # as the solver measures
+        table = np.array(list(itertools.permutations(range(m))))
+        picked = c[np.arange(m), table]
+        worst = picked.max(axis=1)
+        assert v == worst.min()
+        assert sorted(p) == list(range(m))
+        assert c[np.arange(m), p].max() == v
+        assert c[np.arange(m), p].sum() == pytest.approx(picked[worst == v].sum(axis=1).min(), abs=1e-12)
+        assert bottleneck_values_dp(a, b[None])[0] == v
