@@ -11,6 +11,7 @@ from . import __version__
 from .errors import InvalidInputError, KpdynError
 from .game import Game
 from .layout import parse_layout
+from .kinematic.solve import METHODS
 
 __all__ = ["main"]
 
@@ -32,7 +33,9 @@ def _parser() -> argparse.ArgumentParser:
     common.add_argument("--capture-radius", type=float, default=0.0, help="capture radius (default 0)")
     common.add_argument("--no-wait", action="store_true",
                         help="the evader must pass at once on every arrival (default: it may wait)")
-    common.add_argument("--method", choices=["general", "paper"], default="general")
+    common.add_argument("--method", choices=list(METHODS), default="general",
+                        help="general: formations, exact transitions, then the grid attractor where they find no "
+                             "hub (default); formations: without the grid attractor; paper: the paper's catalogue")
     accel = _Parser(add_help=False)
     accel.add_argument("--max-acceleration", type=float, default=None,
                        help="acceleration bound of the pursuers (distance/time^2); omit for the kinematic game")

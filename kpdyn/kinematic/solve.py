@@ -26,7 +26,7 @@ from .transitions import bottleneck_kernel, distance_matrix, greedy_bottleneck
 __all__ = ["Solution", "solve", "solve_with", "OUTCOMES", "METHODS"]
 
 OUTCOMES = tuple(Outcome)  # members compare equal to "pursuers", "evader", "undecided"
-METHODS = ("general", "paper")
+METHODS = ("general", "formations", "paper")
 
 
 @dataclass(frozen=True, eq=False)
@@ -147,8 +147,10 @@ def solve(game: Game, *, method: str = "general", tol: float = MARGIN_TOL, max_r
     """Decide `game`: evader certificate first, else synthesise and check a pursuer strategy.
 
     `method="general"` grows the strategy from every single-anchor, cut and leaving-set formation
-    with exact bottleneck transitions; `method="paper"` uses only the paper's chain of formations
-    and its greedy assignment. `tol` (relative to the layout diameter, in (0, 1)) is the least
+    with exact bottleneck transitions and, where that finds no hub, tries the grid attractor
+    (`kinematic.grid_strategy`, with guards for m > 1); `method="formations"` is the same without
+    the grid attractor (the strategy class the dynamic layer plays); `method="paper"` uses only the
+    paper's chain of formations and its greedy assignment. `tol` (relative to the layout diameter, in (0, 1)) is the least
     blocking margin; `max_rounds` (>= 1) bounds the rounds of the synthesis (the rank of its
     nodes) and of the one-pursuer grid attractor that follows where the synthesis finds no hub.
 
@@ -251,7 +253,7 @@ def _pursuer_side(game, method, tol, max_rounds, lanes, model, checker, limits, 
     """Synthesise and check a pursuer strategy (no evader certificate)."""
     with timings("formations"):
         cache = GroupCache(game, tol=tol, lanes=lanes)
-        if method == "general":
+        if method != "paper":
             catalog = formation_catalog(game, cache=cache)
             targets = [f.positions for f in catalog] + [centre(game)]
             labels = [f.label for f in catalog] + ["centre"]

@@ -125,10 +125,16 @@ def test_curve_is_monotone_and_carries_only_rechecked_strategies():
 
 @pytest.mark.slow
 def test_pentagon_curve_is_monotone_and_converges_to_kinematic():
-    """Issue 3: two pursuers on the pentagon, six accelerations; about a minute."""
+    """Issue 3: two pursuers on the pentagon, six accelerations; about a minute.
+
+    The dynamic layer plays formation strategies only, so it converges to the kinematic bracket of
+    the same class (`method="formations"`); the kinematic grid attractor with a guard may do better
+    (at r = 0.02 a guard and a grid walker win at 0.3012, where formations need 0.3091).
+    """
     from kpdyn.dynamic import critical_speed_curve
 
-    curve = critical_speed_curve(kpdyn.regular_polygon(5), 2, [10.0, 20.0, 50.0, 100.0, 1e3, 1e4], tol=1e-3)
+    curve = critical_speed_curve(kpdyn.regular_polygon(5), 2, [10.0, 20.0, 50.0, 100.0, 1e3, 1e4], tol=1e-3,
+                                 method="formations")
     assert np.all(curve.high[1:] <= curve.high[:-1])  # never increases with a (inf <= inf: none certified)
     assert abs(curve.high[-1] - curve.kinematic_high) <= 0.005
     assert abs(curve.brackets[-1].high - curve.kinematic.high) <= 0.005  # before any carrying, too
