@@ -183,7 +183,7 @@ def test_vectorised_bottleneck_values_match_the_kernel():
         x = rng.uniform(-1, 1, (m, 2))
         targets = rng.uniform(-1, 1, (7, m, 2))
         expected = [bottleneck_kernel(x, t)[1] for t in targets]
-        assert np.allclose(bottleneck_values(x, targets), expected, rtol=0, atol=1e-15)
+        assert np.array_equal(bottleneck_values(x, targets), expected)  # the same entries compared: bit-equal
 
 
 @settings(derandomize=True, max_examples=60, deadline=None)
