@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
@@ -87,8 +88,18 @@ def _bound(width: float) -> float:
 
 def evader_speed_bound(layout: Layout, pursuers: int, capture_radius: float = 0.0) -> EvaderCertificate:
     """The angular certificate for a layout: the evader wins below `speed_bound` from starts in
-    `anchors`, keeping to those anchors."""
-    n = layout.n
+    `anchors`, keeping to those anchors.
+
+    Memoised on the anchors' coordinates: a bracket asks for it at every probe, and with n = 12
+    its 4,095 subsets take about 5 s.
+    """
+    a = np.ascontiguousarray(layout.anchors, dtype=float)
+    return _speed_bound(a.tobytes(), len(a), int(pursuers), capture_radius > 0)
+
+
+@lru_cache(maxsize=64)
+def _speed_bound(anchors: bytes, n: int, pursuers: int, radius: bool) -> EvaderCertificate:
+    layout = Layout(np.frombuffer(anchors, dtype=float).reshape(n, 2))
     full = tuple(range(n))
     subsets = [full]
     if n <= 12:
@@ -101,7 +112,7 @@ def evader_speed_bound(layout: Layout, pursuers: int, capture_radius: float = 0.
         if best is None or value > best[0] + 1e-15 or (value >= best[0] - 1e-15 and len(among) > len(best[1])):
             best = (value, among, widths)
     bound, among, widths = best
-    if capture_radius > 0:
+    if radius:
         return EvaderCertificate(pursuers, widths, 0.0, "capture radius > 0: the angular argument does not apply",
                                  among)
     s = among[int(np.argmin(widths))]
