@@ -24,6 +24,7 @@ import numpy as np
 from ..game import Game
 from ..layout import Lane
 from ..numerics import MARGIN_TOL
+from ._partition_kernels import FOUND, NEED, new_state, place
 from .conic import best_common_point
 from .regions import LaneSet, lane_set, margins
 
@@ -143,17 +144,15 @@ class _Partitioner:
         # at its least margin over the three lanes; a cone program only where this is not enough
         at = np.minimum(self.pair[:, :, None], margins(cache.lanes, points)[:, :, self.members])  # (n, n, n)
         self.lower = np.maximum(np.maximum(at, at.transpose(0, 2, 1)), at.transpose(2, 1, 0))
-        self._triples: dict[tuple[int, int, int], float] = {}
+        self._values = np.full((n, n, n), np.nan)  # triple margins solved so far, in every order
 
-    def triple_reaches(self, i: int, j: int, k: int, tau: float) -> bool:
-        """Whether lanes `i, j, k` (local indices) share a point of margin >= tau."""
-        if self.lower[i, j, k] >= tau:
-            return True
-        key = tuple(sorted((i, j, k)))
-        value = self._triples.get(key)
-        if value is None:
-            value = self._triples[key] = self.cache.triple(*(self.members[t] for t in key))
-        return value >= tau
+    def _triple(self, i: int, j: int, k: int) -> float:
+        """Common margin of lanes `i, j, k` (local indices): a cone program, cached."""
+        value = self._values[i, j, k]
+        if np.isnan(value):
+            value = self.cache.triple(*(self.members[t] for t in sorted((i, j, k))))
+            self._values[tuple(np.array(list(itertools.permutations((i, j, k)))).T)] = value
+        return float(value)
 
     def split(self, m: int, tau: float, budget: int):
         """At most `m` groups (frozensets of global indices), each of common margin >= tau; None
@@ -190,53 +189,25 @@ class _Partitioner:
     def _place(self, ok: np.ndarray, order: list[int], m: int, tau: float, budget: int) -> list[list[int]] | None:
         """Backtracking: put each lane of `order` into one of at most `m` groups whose lanes
         pairwise (`ok`) and triple-wise share a point of margin >= tau; the groups (local
-        indices), or None if there are none or `budget` steps did not settle it."""
+        indices), or None if there are none or `budget` steps did not settle it.
+
+        Compiled (`_partition_kernels.place`); it stops at each triple not known yet, which is
+        solved here and cached, and resumes, so it takes the same steps as a plain recursion.
+        """
         n = len(order)
-        masks = [sum(1 << int(j) for j in np.flatnonzero(row)) for row in ok]
-        rest = [sum(1 << i for i in order[t:]) for t in range(n + 1)]  # lanes not yet placed
-        groups: list[list[int]] = []
-        allowed: list[int] = []  # per group: lanes compatible with every member, as a bit mask
-        steps = [0]
-
-        def fits(x, g):
-            if not (allowed[g] >> x) & 1:
-                return False
-            members = groups[g]
-            return all(self.triple_reaches(x, members[a], members[b], tau)
-                       for a in range(len(members)) for b in range(a + 1, len(members)))
-
-        def place(t):
-            if t == n:
-                return True
-            steps[0] += 1
-            if steps[0] > budget:
-                return False
-            if len(groups) == m:  # forward check: every lane left must still fit some group
-                room = 0
-                for mask in allowed:
-                    room |= mask
-                if rest[t] & ~room:
-                    return False
-            x = order[t]
-            for g in range(len(groups)):
-                if fits(x, g):
-                    groups[g].append(x)
-                    saved = allowed[g]
-                    allowed[g] &= masks[x]
-                    if place(t + 1):
-                        return True
-                    groups[g].pop()
-                    allowed[g] = saved
-            if len(groups) < m:
-                groups.append([x])
-                allowed.append(masks[x])
-                if place(t + 1):
-                    return True
-                groups.pop()
-                allowed.pop()
-            return False
-
-        return groups if place(0) else None
+        tri = np.where(self.lower >= tau, 1, np.where(np.isnan(self._values), -1, self._values >= tau)).astype(np.int8)
+        st = new_state(n, m)
+        args = (np.asarray(order, dtype=np.int64), np.ascontiguousarray(ok), tri, m, budget, st["state"], st["phase"],
+                st["choice"], st["width"], st["members"], st["sizes"], st["allowed"], st["saved"], st["need"])
+        while True:
+            status = place(*args)
+            if status != NEED:
+                break
+            i, j, k = (int(v) for v in st["need"])
+            tri[tuple(np.array(list(itertools.permutations((i, j, k)))).T)] = self._triple(i, j, k) >= tau
+        if status != FOUND:
+            return None
+        return [[int(v) for v in st["members"][g, :st["sizes"][g]]] for g in range(int(st["state"][1]))]
 
 
 def formation_for_lanes(game: Game, lanes, *, kind: str = "lanes", label: str = "",

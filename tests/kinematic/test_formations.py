@@ -103,3 +103,83 @@ def test_partition_search_agrees_with_brute_force(n, m, k, side):
             if found is not None:
                 assert sorted(i for g in found for i in g) == members
                 assert all(block_margin(sorted(g)) >= t for g in found) and len(found) <= m
+
+
+def _recursive_place(search, ok, order, m, tau, budget):
+    """The plain recursive search the compiled one replaced: the reference for its groups."""
+    n = len(order)
+    masks = [sum(1 << int(j) for j in np.flatnonzero(row)) for row in ok]
+    rest = [sum(1 << i for i in order[t:]) for t in range(n + 1)]
+    groups, allowed, steps = [], [], [0]
+
+    def reaches(i, j, k):
+        return search.lower[i, j, k] >= tau or search._triple(i, j, k) >= tau
+
+    def fits(x, g):
+        members = groups[g]
+        return bool((allowed[g] >> x) & 1) and all(reaches(x, members[a], members[b])
+                                                    for a in range(len(members)) for b in range(a + 1, len(members)))
+
+    def place(t):
+        if t == n:
+            return True
+        steps[0] += 1
+        if steps[0] > budget:
+            return False
+        if len(groups) == m:
+            room = 0
+            for mask in allowed:
+                room |= mask
+            if rest[t] & ~room:
+                return False
+        x = order[t]
+        for g in range(len(groups)):
+            if fits(x, g):
+                groups[g].append(x)
+                saved = allowed[g]
+                allowed[g] &= masks[x]
+                if place(t + 1):
+                    return True
+                groups[g].pop()
+                allowed[g] = saved
+        if len(groups) < m:
+            groups.append([x])
+            allowed.append(masks[x])
+            if place(t + 1):
+                return True
+            groups.pop()
+            allowed.pop()
+        return False
+
+    return groups if place(0) else None
+
+
+@pytest.mark.parametrize("n, m, k, kind", [(7, 3, 0.2240, "anchor"), (7, 3, 0.26, "cut"), (9, 4, 0.3, "cut"),
+                                           (9, 4, 0.24, "leaving"), (8, 2, 0.6, "anchor"), (6, 3, 0.27, "leaving")])
+def test_compiled_partition_search_takes_the_recursions_steps(n, m, k, kind):
+    """Same groups in the same order, and the same verdict under a step budget, as the recursion,
+    at thresholds from far below the best split to above it."""
+    from kpdyn.kinematic.formations import _Partitioner, leaving_lanes
+
+    game = kpdyn.Game(kpdyn.regular_polygon(n), m, k)
+    cache = GroupCache(game)
+    side = (0,) if kind == "anchor" else tuple(range(n // 2))
+    lanes = {"anchor": single_anchor_lanes(game, 0), "cut": cut_lanes(game, side),
+             "leaving": leaving_lanes(game, side)}[kind]
+    members = sorted(cache.index[(lane.source, lane.target)] for lane in lanes)
+    search = _Partitioner(members, cache)
+    top = float(search.pair.diagonal().max())
+    decided = 0
+    for tau in np.linspace(cache.tol, top, 9):
+        ok = search.pair >= tau
+        if not ok.diagonal().all():
+            continue
+        np.fill_diagonal(ok, False)
+        order = search._order(ok, m)
+        if order is None:
+            continue
+        for budget in (50, 100_000):
+            expected = _recursive_place(search, ok, order, m, tau, budget)
+            assert search._place(ok, order, m, tau, budget) == expected
+            decided += expected is not None
+    assert decided  # some threshold has a split, so the groups were compared
