@@ -186,15 +186,21 @@ def test_vectorised_bottleneck_values_match_the_kernel():
         assert np.array_equal(bottleneck_values(x, targets), expected)  # the same entries compared: bit-equal
 
 
+def _pairs(seed, grid, count, m):
+    """`count` pairs of `(m, 2)` configurations: uniform, or on a 3 x 3 grid (many ties)."""
+    rng = np.random.default_rng(seed)
+    shape = (count, m, 2)
+    draw = (lambda: rng.integers(0, 3, shape).astype(float)) if grid else (lambda: rng.uniform(-1, 1, shape))
+    return draw(), draw()
+
+
 @settings(derandomize=True, max_examples=60, deadline=None)
 @given(st.integers(1, 7), st.integers(0, 10_000), st.booleans())
 def test_batched_bottleneck_matches_the_kernel_pair_by_pair(m, seed, grid):
     """Same permutation and value as the kernel, ties included (grid points make many ties)."""
     from kpdyn.kinematic.transitions import bottleneck_batch, bottleneck_kernel
 
-    rng = np.random.default_rng(seed)
-    draw = (lambda shape: rng.integers(0, 3, shape).astype(float)) if grid else (lambda shape: rng.uniform(-1, 1, shape))
-    starts, targets = draw((9, m, 2)), draw((9, m, 2))
+    starts, targets = _pairs(seed, grid, 9, m)
     perms, values = bottleneck_batch(starts, targets)
     for a, b, p, v in zip(starts, targets, perms, values):
         kp, kv = bottleneck_kernel(a, b)
@@ -210,9 +216,7 @@ def test_subset_programme_equals_every_permutation(m, seed, grid):
     """Past 5 pursuers: the least bottleneck over all m! permutations, and among those the least sum."""
     from kpdyn.kinematic._assignment_kernels import bottleneck_batch_dp, bottleneck_values_dp
 
-    rng = np.random.default_rng(seed)
-    draw = (lambda shape: rng.integers(0, 3, shape).astype(float)) if grid else (lambda shape: rng.uniform(-1, 1, shape))
-    starts, targets = draw((3, m, 2)), draw((3, m, 2))
+    starts, targets = _pairs(seed, grid, 3, m)
     perms, values = bottleneck_batch_dp(starts, targets)
     for a, b, p, v in zip(starts, targets, perms, values):
         c = np.hypot(*(a[:, None, :] - b[None, :, :]).transpose(2, 0, 1))  # as the solver measures
