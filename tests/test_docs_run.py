@@ -111,6 +111,10 @@ NOT_RUN = {  # times on 2 shared cores
     "python examples/01_reproduce_brackets.py --cases 11:5": "one process: 13-16 probes of 0.5-2 minutes each, not timed as a whole (README)",
     "kpdyn critical-speed --layout regular:11 --pursuers 5 --tol 1e-3 --workers 2":
         "13 minutes on both cores (README)",
+    "kpdyn critical-speed --layout regular:12 --pursuers 6 --tol 1e-3 --workers 2":
+        "23 minutes on both cores (README)",
+    "kpdyn critical-speed --layout regular:13 --pursuers 6 --tol 1e-3 --workers 2":
+        "over 20 minutes on both cores (README)",
     "kpdyn sweep examples/study_pentagon_hexagon.toml": "1080 cells: hours on 2 cores (README, Studies)",
     "kpdyn sweep STUDY.toml --scheduler tcp://host:8786": "needs a running dask.distributed scheduler",
     "python examples/03_dynamic_speed_curve.py --out k_star.png": "six brackets of the pentagon, m = 2: over half an hour",
