@@ -123,6 +123,11 @@ class GroupCache:
         return self.best(frozenset((a, b, c)))[1]
 
 
+def _every_order(i: int, j: int, k: int):
+    """Index of the six entries `(i, j, k)`, `(i, k, j)`, ... of an `(n, n, n)` array."""
+    return tuple(np.array(list(itertools.permutations((i, j, k)))).T)
+
+
 class _Partitioner:
     """Exact search for a split of lanes `members` (global indices) into groups with a common margin.
 
@@ -151,7 +156,7 @@ class _Partitioner:
         value = self._values[i, j, k]
         if np.isnan(value):
             value = self.cache.triple(*(self.members[t] for t in sorted((i, j, k))))
-            self._values[tuple(np.array(list(itertools.permutations((i, j, k)))).T)] = value
+            self._values[_every_order(i, j, k)] = value
         return float(value)
 
     def split(self, m: int, tau: float, budget: int):
@@ -204,7 +209,7 @@ class _Partitioner:
             if status != NEED:
                 break
             i, j, k = (int(v) for v in st["need"])
-            tri[tuple(np.array(list(itertools.permutations((i, j, k)))).T)] = self._triple(i, j, k) >= tau
+            tri[_every_order(i, j, k)] = self._triple(i, j, k) >= tau
         if status != FOUND:
             return None
         return [[int(v) for v in st["members"][g, :st["sizes"][g]]] for g in range(int(st["state"][1]))]
