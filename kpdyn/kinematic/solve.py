@@ -150,8 +150,8 @@ def solve(game: Game, *, method: str = "general", tol: float = MARGIN_TOL, max_r
     with exact bottleneck transitions and, where that finds no hub, tries the grid attractor
     (`kinematic.grid_strategy`, with guards for m > 1); `method="formations"` is the same without
     the grid attractor (the strategy class the dynamic layer plays); `method="paper"` uses only the
-    paper's chain of formations and its greedy assignment. `tol` (relative to the layout diameter, in (0, 1)) is the least
-    blocking margin; `max_rounds` (>= 1) bounds the rounds of the synthesis (the rank of its
+    paper's chain of formations and its greedy assignment. `tol` (relative to the layout diameter,
+    in (0, 1)) is the least blocking margin; `max_rounds` (>= 1) bounds the rounds of the synthesis (the rank of its
     nodes) and of the one-pursuer grid attractor that follows where the synthesis finds no hub.
 
     `evader` picks the evader certificates (`kinematic.evader_verdict`): `"auto"` tries the
