@@ -20,10 +20,11 @@ import math
 
 import numpy as np
 
+from ._cell_gap_kernels import hull_gaps
+
 __all__ = ["cell_hull_gap", "cells_clear_hull"]
 
 _AXES = np.array([[1.0, 0.0], [-1.0, 0.0], [0.0, 1.0], [0.0, -1.0]])
-_CORNERS = np.array([[1.0, 1.0], [1.0, -1.0], [-1.0, 1.0], [-1.0, -1.0]])
 
 
 def _tangent_normals(a, ra, b, rb) -> np.ndarray:
@@ -43,17 +44,12 @@ def cell_hull_gap(centres, half: float, a, ra: float, b, rb: float) -> np.ndarra
     `half` about `centres (..., 2)` to `conv(Disc(a, ra) U Disc(b, rb))`; <= 0 where they may meet."""
     c = np.asarray(centres, float)
     a, b = np.asarray(a, float), np.asarray(b, float)
-    fixed = np.concatenate([_AXES, _tangent_normals(a, ra, b, rb)])
-    corners = c[..., None, :] + half * _CORNERS  # (..., 4, 2)
-    toward = []
-    for centre in (a, b):
-        gap = centre - corners
-        length = np.hypot(gap[..., 0], gap[..., 1])[..., None]
-        toward.append(np.divide(gap, length, out=np.broadcast_to(_AXES[0], gap.shape).copy(), where=length > 0))
-    u = np.concatenate([np.broadcast_to(fixed, c.shape[:-1] + fixed.shape)] + toward, axis=-2)  # (..., K, 2)
-    hull_side = np.minimum(u @ a - ra, u @ b - rb)
-    cell_side = np.einsum("...kd,...d->...k", u, c) + half * (np.abs(u[..., 0]) + np.abs(u[..., 1]))
-    return (hull_side - cell_side).max(axis=-1)
+    fixed = np.ascontiguousarray(np.concatenate([_AXES, _tangent_normals(a, ra, b, rb)]))
+    flat = c.reshape(-1, 2)
+    out = np.empty(len(flat))
+    hull_gaps(np.ascontiguousarray(flat[:, 0]), np.ascontiguousarray(flat[:, 1]), float(half), float(a[0]),
+              float(a[1]), float(ra), float(b[0]), float(b[1]), float(rb), fixed, out)
+    return out.reshape(c.shape[:-1])
 
 
 def cells_clear_hull(centres, half: float, a, ra: float, b, rb: float, eps: float) -> np.ndarray:

@@ -26,6 +26,7 @@ from scipy import ndimage
 
 from ..game import Game
 from ..numerics import SAFE_SET_TOL
+from ._hull_distance_kernels import square_hull_distances
 
 __all__ = ["SafeSetCheck", "cell_hull_distance", "check_safe_set", "hull_distance", "reach_erosion"]
 
@@ -66,11 +67,15 @@ def _tangent_quad(a, ra: float, b, rb: float):
                      b + rb * (-s * e + c * n), a + ra * (-s * e + c * n)])
 
 
+def _area2(poly) -> float:
+    """Twice the signed area of polygon `poly (k, 2)`, up to sign (0 for a segment)."""
+    return float(sum(poly[i][0] * poly[i - 1][1] - poly[i - 1][0] * poly[i][1] for i in range(len(poly))))
+
+
 def _polygon_distance(q, poly) -> np.ndarray:
     """Distance from `q (..., 2)` to a convex counter-clockwise polygon (0 inside); a polygon of
     zero area (a segment) has no inside, only its edges."""
-    area2 = sum(poly[i][0] * poly[i - 1][1] - poly[i - 1][0] * poly[i][1] for i in range(len(poly)))
-    inside = np.full(q.shape[:-1], area2 < 0 or area2 > 0)
+    inside = np.full(q.shape[:-1], _area2(poly) != 0)
     best = np.full(q.shape[:-1], np.inf)
     for i in range(len(poly)):
         u, w = poly[i], poly[(i + 1) % len(poly)]
@@ -84,41 +89,22 @@ def _polygon_distance(q, poly) -> np.ndarray:
     return np.where(inside, 0.0, best)
 
 
-def _box_distance(q, centres, half: float) -> np.ndarray:
-    """Distance from points `q (..., 2)` to the closed squares of half side `half` about `centres`
-    (all broadcast)."""
-    gap = np.maximum(np.abs(np.asarray(q, float) - centres) - half, 0.0)
-    return np.hypot(gap[..., 0], gap[..., 1])
-
-
-def _edges_cross(p0, p1, q0, q1) -> np.ndarray:
-    """Whether segments `p0 p1` and `q0 q1` (broadcast `(..., 2)`) cross at a point inside both
-    (touching or collinear pairs are left to the vertex distances, which are 0 there)."""
-    def side(o, u, w):
-        return (u[..., 0] - o[..., 0]) * (w[..., 1] - o[..., 1]) - (u[..., 1] - o[..., 1]) * (w[..., 0] - o[..., 0])
-    return (side(p0, p1, q0) * side(p0, p1, q1) < 0) & (side(q0, q1, p0) * side(q0, q1, p1) < 0)
-
-
 def cell_hull_distance(centres, half: float, a, ra: float, b, rb: float) -> np.ndarray:
     """Exact distance from the closed squares of half side `half` about `centres (..., 2)` to
     `conv(Disc(a, ra) U Disc(b, rb))`: the least of the distances to the two discs (a clamp) and
     to the tangent quadrilateral, two convex polygons, whose distance is 0 if some edges cross
-    and else the least vertex-to-polygon distance either way."""
+    and else the least vertex-to-polygon distance either way (compiled, cell by cell)."""
     c = np.asarray(centres, float)
     a, b = np.asarray(a, float), np.asarray(b, float)
-    best = np.minimum(np.maximum(_box_distance(a, c, half) - ra, 0.0), np.maximum(_box_distance(b, c, half) - rb, 0.0))
     quad = _tangent_quad(a, ra, b, rb)
-    if quad is None:  # one disc holds the other
-        return best
-    square = c[..., None, :] + half * np.array([[-1.0, -1.0], [1.0, -1.0], [1.0, 1.0], [-1.0, 1.0]])
-    quad_gap = _polygon_distance(square, quad).min(axis=-1)
-    for vertex in quad:
-        quad_gap = np.minimum(quad_gap, _box_distance(vertex, c, half))
-    for i in range(4):
-        p0, p1 = square[..., i, :], square[..., (i + 1) % 4, :]
-        for j in range(4):
-            quad_gap = np.where(_edges_cross(p0, p1, quad[j], quad[(j + 1) % 4]), 0.0, quad_gap)
-    return np.minimum(best, quad_gap)
+    solid = quad is not None and _area2(quad) != 0
+    flat = c.reshape(-1, 2)
+    out = np.empty(len(flat))
+    square_hull_distances(np.ascontiguousarray(flat[:, 0]), np.ascontiguousarray(flat[:, 1]), float(half),
+                          float(a[0]), float(a[1]), float(ra), float(b[0]), float(b[1]), float(rb),
+                          np.zeros((4, 2)) if quad is None else np.ascontiguousarray(quad, float), quad is not None,
+                          solid, out)
+    return out.reshape(c.shape[:-1])
 
 
 def _row_gaps(unsafe: np.ndarray, axis: int) -> np.ndarray:
