@@ -24,12 +24,12 @@ def _dynamic_only(limits, **options):
 
 def solve(game: Game, *, limits=None, method: str = "general", tol: float = MARGIN_TOL, max_rounds: int = 16,
           evader: str = "auto", h: float | None = None, progress=None, cruise_ladder=_UNSET, creep=_UNSET,
-          position_error=_UNSET, reaction_delay=_UNSET, dynamic_cells=_UNSET):
+          position_error=_UNSET, reaction_delay=_UNSET, dynamic_cells=_UNSET, keep_partial: bool = True):
     """Certified verdict for `game`, a `kpdyn.Solution`; with `limits` (a `kpdyn.Limits`) for
     acceleration-bounded pursuers (`kpdyn.dynamic.solve`), else the kinematic game
     (`kpdyn.kinematic.solve`, which documents every option).
 
-    `method`: "general" or "paper"; `tol`: least blocking margin, relative to the layout diameter,
+    `method`: "general", "formations" or "paper"; `tol`: least blocking margin, relative to the layout diameter,
     in (0, 1); `max_rounds` (>= 1): highest rank of the strategy; `evader`: "auto", "angular",
     "grid" or "none", with grid cell side `h` (distance units); `progress`: None, True (lines on
     stderr for a long run) or `progress(phase, seconds)`; `cruise_ladder` (dynamic game only):
@@ -40,14 +40,16 @@ def solve(game: Game, *, limits=None, method: str = "general", tol: float = MARG
     `dynamic_cells` (dynamic game only): `(hx, hv)`, the position (distance) and velocity
     (distance / time) cell sides of the position-velocity evader grid (default
     `kpdyn.dynamic.evader.default_cells`); a ring certificate (`kpdyn.dynamic.ring`) is tried
-    before the grid.
+    before the grid. `keep_partial=False`: an undecided solution without a hub carries no partial
+    strategy (none is exported or checked).
 
     Refused up front (`InvalidInputError`): more than `n(n-1)` pursuers for `n` anchors, and a
     pursuer-strategy search beyond `n = 64` anchors (`n = 32` with two or more pursuers).
     """
     ladder = _dynamic_only(limits, cruise_ladder=cruise_ladder, creep=creep, position_error=position_error,
                            reaction_delay=reaction_delay, dynamic_cells=dynamic_cells)
-    options = dict(method=method, tol=tol, max_rounds=max_rounds, evader=evader, h=h, progress=progress)
+    options = dict(method=method, tol=tol, max_rounds=max_rounds, evader=evader, h=h, progress=progress,
+                   keep_partial=keep_partial)
     if limits is None:
         from .kinematic.solve import solve as kinematic
 

@@ -61,7 +61,8 @@ def _creep(creep) -> float | None:
 
 
 def _solve_at(game: Game, limits: Limits, method: str, tol: float, max_rounds: int, evader: str, h,
-              progress=None, creep: float | None = CREEP, tolerates: Tolerances = Tolerances()) -> Solution:
+              progress=None, creep: float | None = CREEP, tolerates: Tolerances = Tolerances(),
+              keep_partial: bool = True) -> Solution:
     t0 = time.perf_counter()
     plan = _euclidean(limits)
     model = DynamicModel(game, plan, creep_speed(game, plan, creep), tolerates)
@@ -71,7 +72,7 @@ def _solve_at(game: Game, limits: Limits, method: str, tol: float, max_rounds: i
         progress("inner regions", seconds)
     sol = solve_with(game, method=method, tol=tol, max_rounds=max_rounds, lanes=lanes, model=model,
                      checker=lambda g, strategy: check_strategy(g, plan, strategy), limits=limits,
-                     evader=evader, h=h, progress=progress)
+                     evader=evader, h=h, progress=progress, keep_partial=keep_partial)
     return replace(sol, timings={"inner regions": seconds, **sol.timings})
 
 
@@ -94,7 +95,7 @@ def _rung_timings(timings, fraction, sol):
 def solve(game: Game, limits: Limits, *, method: str = "general", tol: float = MARGIN_TOL, max_rounds: int = 16,
           cruise_ladder=CRUISE_LADDER, evader: str = "auto", h: float | None = None, progress=None,
           creep: float | None = CREEP, position_error: float = 0.0, reaction_delay: float = 0.0,
-          dynamic_cells=None) -> Solution:
+          dynamic_cells=None, keep_partial: bool = True) -> Solution:
     """Decide `game` for pursuers bounded by `limits` (see `kpdyn.kinematic.solve` for the options).
 
     `limits` may bound the jerk (the moves are then jerk-limited S-curves, `motion_models`) and may
@@ -158,8 +159,9 @@ def solve(game: Game, limits: Limits, *, method: str = "general", tol: float = M
     first = None
     for fraction in ladder:
         cruise = game.with_speed(game.pursuer_speed * fraction)
+        # only the first rung's partial strategy is reported, so only it is exported and checked
         sol = _solve_at(cruise, limits, method, tol, max_rounds, evader if fraction == 1.0 else "none", h, report,
-                        creep, tolerates)
+                        creep, tolerates, keep_partial and first is None)
         _rung_timings(timings, fraction, sol)
         first = first or sol
         if sol.outcome == Outcome.EVADER or (sol.outcome == Outcome.PURSUERS and fraction == 1.0):
@@ -233,7 +235,7 @@ def critical_speed(layout: Layout, pursuers: int, limits: Limits, *, tol: float 
 
     # the cruise ladder keeps the probes closer to monotone in k; a partial, so that workers can take it
     solver = partial(_probe, limits=limits, cruise_ladder=ladder, creep=creep, position_error=position_error,
-                     reaction_delay=reaction_delay, dynamic_cells=cells)
+                     reaction_delay=reaction_delay, dynamic_cells=cells, keep_partial=False)
     return _kinematic_critical_speed(layout, pursuers, solver=solver, known_low=known, workers=workers, **options)
 
 

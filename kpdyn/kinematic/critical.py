@@ -6,6 +6,7 @@ import math
 import time
 from contextlib import contextmanager
 from dataclasses import dataclass, field
+from functools import partial
 from multiprocessing import get_context
 
 from ..errors import InvalidInputError
@@ -107,7 +108,8 @@ def critical_speed(layout: Layout, pursuers: int, *, tol: float = 1e-3, evader_s
         solve_options = {**solve_options, "progress": report}
     start = time.perf_counter()
     base = Game(layout, pursuers, 1.0 * evader_speed, evader_speed, capture_radius, evader_waits)
-    prober = _Prober(base, solver or solve, method, solve_options, report)
+    # a probe needs only its verdict: the default solver skips checking partial strategies
+    prober = _Prober(base, solver or partial(solve, keep_partial=False), method, solve_options, report)
     timings = {}
     if known_low is not None:
         low, cert = known_low

@@ -143,7 +143,7 @@ def _hub_roots(syn, hub_index):
 
 
 def solve(game: Game, *, method: str = "general", tol: float = MARGIN_TOL, max_rounds: int = 16,
-          evader: str = "auto", h: float | None = None, progress=None) -> Solution:
+          evader: str = "auto", h: float | None = None, progress=None, keep_partial: bool = True) -> Solution:
     """Decide `game`: evader certificate first, else synthesise and check a pursuer strategy.
 
     `method="general"` grows the strategy from every single-anchor, cut and leaving-set formation
@@ -163,6 +163,10 @@ def solve(game: Game, *, method: str = "general", tol: float = MARGIN_TOL, max_r
     `kpdyn.progress`) or a callable `progress(phase, seconds)` called as each phase ends. Every
     phase is timed in `solution.timings` (seconds).
 
+    Where no hub is found, the undecided solution carries the strategy that wins from its own
+    nodes, checked (a *partial* strategy); `keep_partial=False` skips exporting and checking it
+    (the verdict is the same; `critical_speed`'s probes need only the verdict).
+
     Limits, refused up front with the reason (`InvalidInputError`): at most `n(n-1)` pursuers for
     `n` anchors (a formation uses at most one pursuer per lane; with `m >= n - 1` the pursuers win
     for every `k > 0`, the paper's theorem 2); and, when no angular evader certificate settles the
@@ -170,11 +174,13 @@ def solve(game: Game, *, method: str = "general", tol: float = MARGIN_TOL, max_r
     partition search's margin arrays outgrow 2 GiB), see `kpdyn.validation.searchable`.
     """
     require_game(game)
-    return solve_with(game, method=method, tol=tol, max_rounds=max_rounds, evader=evader, h=h, progress=progress)
+    return solve_with(game, method=method, tol=tol, max_rounds=max_rounds, evader=evader, h=h, progress=progress,
+                      keep_partial=keep_partial)
 
 
 def solve_with(game: Game, *, method: str, tol: float, max_rounds: int, lanes=None, model=None,
-               checker=check_strategy, limits=None, evader: str = "auto", h=None, progress=None) -> Solution:
+               checker=check_strategy, limits=None, evader: str = "auto", h=None, progress=None,
+               keep_partial: bool = True) -> Solution:
     """The pipeline of `solve` with another motion model (the dynamic layer uses it).
 
     `lanes`: the convex regions formations are built in (default the game's); `model`: the
@@ -190,7 +196,7 @@ def solve_with(game: Game, *, method: str, tol: float, max_rounds: int, lanes=No
     if cert is not None:
         return Solution(game, Outcome.EVADER, method, None, cert, None, cert.reason, dict(timings), limits=limits)
     searchable(game.layout.n, game.pursuers)
-    sol = _pursuer_side(game, method, tol, max_rounds, lanes, model, checker, limits, timings)
+    sol = _pursuer_side(game, method, tol, max_rounds, lanes, model, checker, limits, timings, keep_partial)
     if sol.outcome == Outcome.PURSUERS:
         return sol
     with timings("grid certificate"):
@@ -249,8 +255,9 @@ class _Phase:
         return False
 
 
-def _pursuer_side(game, method, tol, max_rounds, lanes, model, checker, limits, timings) -> Solution:
-    """Synthesise and check a pursuer strategy (no evader certificate)."""
+def _pursuer_side(game, method, tol, max_rounds, lanes, model, checker, limits, timings, keep_partial) -> Solution:
+    """Synthesise and check a pursuer strategy (no evader certificate); without a hub, the partial
+    strategy only if `keep_partial`."""
     with timings("formations"):
         cache = GroupCache(game, tol=tol, lanes=lanes)
         if method != "paper":
@@ -278,10 +285,15 @@ def _pursuer_side(game, method, tol, max_rounds, lanes, model, checker, limits, 
         with timings("grid strategy"):  # formations miss anchors where no one point blocks every lane
             grid = search_grid_strategies(game, tol=tol, max_rounds=max_rounds)
         stats.update({f"grid {key}": value for key, value in grid.stats.items()})
+    grid_note = f", {grid.message}" if grid is not None else ""
     if not syn.nodes and not (grid is not None and grid.success):
         return Solution(game, Outcome.UNDECIDED, method, None, None, None,
-                        "no formation closes in at any anchor" + (f", {grid.message}" if grid is not None else "")
-                        + ", and no evader certificate either", dict(timings), stats, limits)
+                        f"no formation closes in at any anchor{grid_note}, and no evader certificate either",
+                        dict(timings), stats, limits)
+    if syn.hub is None and not (grid is not None and grid.success) and not keep_partial:
+        return Solution(game, Outcome.UNDECIDED, method, None, None, None,
+                        f"no hub found in {syn.rounds} rounds ({len(syn.nodes)} nodes; the partial strategy was "
+                        f"not kept){grid_note}", dict(timings), stats, limits)
     # the pursuers cap themselves at this game's speed (and the model's acceleration and creep), so
     # the strategy also wins in every faster or more agile game (docs/model.md section 3)
     caps = getattr(model, "caps", None) or Caps(game.pursuer_speed)

@@ -111,3 +111,30 @@ def test_pentagon_two_pursuers_bracket():
     assert b.low == pytest.approx(math.sin(math.pi / 10), abs=1e-12)
     assert 0.3090 <= b.high <= 0.315
     assert_certified(b.high_solution)
+
+
+def test_without_partial_strategies_the_verdict_is_the_same_and_nothing_is_checked():
+    game = kpdyn.Game(kpdyn.regular_polygon(6), 2, 0.52)
+    kept = kpdyn.solve(game, max_rounds=1, method="formations")
+    bare = kpdyn.solve(game, max_rounds=1, method="formations", keep_partial=False)
+    assert kept.outcome == bare.outcome == "undecided"
+    assert kept.strategy is not None and kept.check.ok and kept.strategy.hub is None
+    assert bare.strategy is None and bare.check is None and "check" not in bare.timings
+    assert bare.stats["synthesis nodes"] == kept.stats["synthesis nodes"] > 0
+    assert "not kept" in bare.message
+    win = kpdyn.solve(kpdyn.Game(kpdyn.regular_polygon(5), 2, 0.35), keep_partial=False)
+    assert win.outcome == "pursuers" and win.check.ok  # a hub strategy is always exported and checked
+
+
+def test_dynamic_solve_checks_only_the_partial_strategy_it_reports():
+    """The cruise rungs below full speed are tried for a win only; an undecided result reports
+    the full-speed rung's partial strategy, so only that one is checked."""
+    from kpdyn.dynamic import Limits
+
+    game = kpdyn.Game(kpdyn.regular_polygon(4), 1, 0.8, capture_radius=0.05)
+    sol = kpdyn.solve(game, limits=Limits(5.0), evader="none")
+    assert sol.outcome == "undecided" and sol.strategy is not None and sol.check.ok
+    assert "check" in sol.timings and not any(p.startswith("cruise") and p.endswith(": check") for p in sol.timings)
+    assert any(p.startswith("cruise 0.9") for p in sol.timings)
+    bare = kpdyn.solve(game, limits=Limits(5.0), evader="none", keep_partial=False)
+    assert bare.outcome == "undecided" and bare.strategy is None and "check" not in bare.timings
