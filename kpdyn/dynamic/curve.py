@@ -73,8 +73,10 @@ def critical_speed_curve(layout: Layout, pursuers: int, accelerations, *, tol: f
                          evader_waits: bool = True) -> SpeedCurve:
     """Dynamic brackets of `k*` at each acceleration (distance / time^2) and the kinematic one.
 
-    `evader` and `h` choose the evader certificates (see `kpdyn.kinematic.critical_speed`); they
-    are kinematic, so one is computed for the kinematic bracket and reused at every acceleration.
+    `evader` and `h` choose the evader certificates (see `kpdyn.kinematic.critical_speed`). The
+    kinematic one is computed once, for the kinematic bracket, and reused at every acceleration;
+    where `evader` allows it, each acceleration also tries the position-velocity certificates of
+    one pursuer (`kpdyn.dynamic.critical_speed`), so `evader="angular"` or `"none"` skips them.
 
     `progress(a, bracket)` is called after each acceleration (`a = inf`: the kinematic game).
     """
@@ -92,7 +94,8 @@ def critical_speed_curve(layout: Layout, pursuers: int, accelerations, *, tol: f
         progress(math.inf, kin)
     brackets = []
     for a in acc:
-        b = critical_speed(layout, pursuers, Limits(float(a)), known_low=(kin.low, kin.low_certificate), **options)
+        b = critical_speed(layout, pursuers, Limits(float(a)), known_low=(kin.low, kin.low_certificate),
+                           evader=evader, **options)
         brackets.append(b)
         if progress is not None:
             progress(float(a), b)

@@ -118,6 +118,9 @@ def test_curve_is_monotone_and_carries_only_rechecked_strategies():
     for a, hi, b, carried in zip(curve.accelerations, curve.high, curve.brackets, curve.carried):
         assert hi <= b.high and (carried or hi == b.high)
     assert curve.kinematic_high <= curve.kinematic.high
+    # evader="angular" at every acceleration too: no position-velocity certificate raises a low
+    assert all(b.low == curve.kinematic.low and b.low_certificate is curve.kinematic.low_certificate
+               for b in curve.brackets)
     assert curve.dimensionless[0] == pytest.approx(3.0 * math.sqrt(2))
     with pytest.raises(ValueError, match="accelerations"):
         critical_speed_curve(kpdyn.regular_polygon(4), 1, [])
