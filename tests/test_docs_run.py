@@ -68,8 +68,6 @@ QUICK = {
     "kpdyn curve --layout regular:4 --pursuers 1 --capture-radius 0.02 --accelerations 50,100,1e3,1e4":
         "kpdyn curve --layout regular:4 --pursuers 1 --capture-radius 0.02 --accelerations 1e4 --tol 0.01",
     "python examples/01_reproduce_brackets.py": "python examples/01_reproduce_brackets.py --quick",
-    "python examples/03_dynamic_speed_curve.py --out k_star.png":
-        "python examples/03_dynamic_speed_curve.py --quick --out k_star.png",
     "kpdyn sweep examples/study_dynamic_pentagon.toml --workers 1":  # 2 of its 39 cells
         "kpdyn sweep examples/quick_dynamic_pentagon.toml --workers 1",
     # boundary traces: the triangle from two rows, the kinematic evader only
@@ -117,7 +115,8 @@ NOT_RUN = {  # times on 2 shared cores
         "over 20 minutes on both cores (README)",
     "kpdyn sweep examples/study_pentagon_hexagon.toml": "1080 cells: hours on 2 cores (README, Studies)",
     "kpdyn sweep STUDY.toml --scheduler tcp://host:8786": "needs a running dask.distributed scheduler",
-    "python examples/03_dynamic_speed_curve.py --out k_star.png": "six brackets of the pentagon, m = 2: over half an hour",
+    "python examples/03_dynamic_speed_curve.py --out k_star.png":  # its --quick runs as the example test's
+        "six brackets of the pentagon, m = 2: over half an hour",
     "kpdyn regions --layout regular:4 --pursuers 1 --capture-radius 0.05 --accelerations 0.25:1000":
         "the square's trace with the position-velocity grid: 26 minutes before the midpoint lemma, longer "
         "now that its evader probes succeed up to higher k (docs/win-regions.md)",
