@@ -108,7 +108,7 @@ NOT_RUN = {  # times on 2 shared cores
         "plays the certificates of the pentagon's trace above; the example itself runs on a sweep's",
     "python examples/01_reproduce_brackets.py --cases 11:5": "one process: 13-16 probes of 0.5-2 minutes each, not timed as a whole (README)",
     "kpdyn critical-speed --layout regular:11 --pursuers 5 --tol 1e-3 --workers 2":
-        "13 minutes on both cores (README)",
+        "8 minutes on both cores (README)",
     "kpdyn critical-speed --layout regular:12 --pursuers 6 --tol 1e-3 --workers 2":
         "23 minutes on both cores (README)",
     "kpdyn critical-speed --layout regular:13 --pursuers 6 --tol 1e-3 --workers 2":
