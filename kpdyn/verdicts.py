@@ -5,6 +5,7 @@ from __future__ import annotations
 from .errors import InvalidInputError
 from .game import Game
 from .layout import Layout
+from .kinematic.synthesis import MAX_ROUNDS
 from .numerics import MARGIN_TOL
 
 __all__ = ["solve", "critical_speed"]
@@ -22,7 +23,7 @@ def _dynamic_only(limits, **options):
     return given
 
 
-def solve(game: Game, *, limits=None, method: str = "general", tol: float = MARGIN_TOL, max_rounds: int = 16,
+def solve(game: Game, *, limits=None, method: str = "general", tol: float = MARGIN_TOL, max_rounds: int = MAX_ROUNDS,
           evader: str = "auto", h: float | None = None, progress=None, cruise_ladder=_UNSET, creep=_UNSET,
           position_error=_UNSET, reaction_delay=_UNSET, dynamic_cells=_UNSET, keep_partial: bool = True):
     """Certified verdict for `game`, a `kpdyn.Solution`; with `limits` (a `kpdyn.Limits`) for
@@ -30,7 +31,7 @@ def solve(game: Game, *, limits=None, method: str = "general", tol: float = MARG
     (`kpdyn.kinematic.solve`, which documents every option).
 
     `method`: "general", "formations" or "paper"; `tol`: least blocking margin, relative to the layout diameter,
-    in (0, 1); `max_rounds` (>= 1): highest rank of the strategy; `evader`: "auto", "angular",
+    in (0, 1); `max_rounds` (>= 1): highest rank of the strategy (rounds past 16 run only while they gain); `evader`: "auto", "angular",
     "grid" or "none", with grid cell side `h` (distance units); `progress`: None, True (lines on
     stderr for a long run) or `progress(phase, seconds)`; `cruise_ladder` (dynamic game only):
     fractions of the pursuer speed to try when full speed is not certified; `creep` (dynamic game
@@ -61,7 +62,7 @@ def solve(game: Game, *, limits=None, method: str = "general", tol: float = MARG
 
 def critical_speed(layout: Layout, pursuers: int, *, limits=None, tol: float = 1e-3, evader_speed: float = 1.0,
                    capture_radius: float = 0.0, method: str = "general", k_max: float = 2.0, scan: int = 4,
-                   progress=None, evader: str = "auto", h: float | None = None, max_rounds: int = 16,
+                   progress=None, evader: str = "auto", h: float | None = None, max_rounds: int = MAX_ROUNDS,
                    cruise_ladder=_UNSET, solver=None, evader_waits: bool = True, creep=_UNSET,
                    position_error=_UNSET, reaction_delay=_UNSET, dynamic_cells=_UNSET, workers: int = 1):
     """Certified bracket `kpdyn.SpeedBracket` of the critical speed ratio k* of `layout` with

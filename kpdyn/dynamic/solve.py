@@ -24,6 +24,7 @@ from .evader import dynamic_cell_sides, dynamic_grid_certificate, uses_dynamic_g
 from ..kinematic.solve import Solution, check_options, solve_with
 from ..outcome import Outcome
 from ..kinematic.strategy import Tolerances
+from ..kinematic.synthesis import MAX_ROUNDS
 from ..layout import Layout
 from ..progress import reporter, sweeps
 from ..validation import number, require_game, require_limits
@@ -92,7 +93,7 @@ def _rung_timings(timings, fraction, sol):
         timings[prefix + phase] = timings.get(prefix + phase, 0.0) + seconds
 
 
-def solve(game: Game, limits: Limits, *, method: str = "general", tol: float = MARGIN_TOL, max_rounds: int = 16,
+def solve(game: Game, limits: Limits, *, method: str = "general", tol: float = MARGIN_TOL, max_rounds: int = MAX_ROUNDS,
           cruise_ladder=CRUISE_LADDER, evader: str = "auto", h: float | None = None, progress=None,
           creep: float | None = CREEP, position_error: float = 0.0, reaction_delay: float = 0.0,
           dynamic_cells=None, keep_partial: bool = True) -> Solution:
@@ -192,7 +193,7 @@ def _ladder(cruise_ladder) -> tuple[float, ...]:
 
 def critical_speed(layout: Layout, pursuers: int, limits: Limits, *, tol: float = 1e-3, evader_speed: float = 1.0,
                    capture_radius: float = 0.0, method: str = "general", k_max: float = 2.0, scan: int = 4,
-                   progress=None, evader: str = "auto", h: float | None = None, max_rounds: int = 16,
+                   progress=None, evader: str = "auto", h: float | None = None, max_rounds: int = MAX_ROUNDS,
                    cruise_ladder=CRUISE_LADDER, known_low=None, evader_waits: bool = True,
                    creep: float | None = CREEP, position_error: float = 0.0,
                    reaction_delay: float = 0.0, dynamic_cells=None, workers: int = 1) -> SpeedBracket:

@@ -16,6 +16,7 @@ from ..progress import StderrProgress, reporter
 from ..validation import count, fraction, positive, pursuer_count, searchable
 from .evader_verdict import check_evader_method, evader_low
 from .solve import METHODS, Solution, solve
+from .synthesis import MAX_ROUNDS
 
 __all__ = ["SpeedBracket", "critical_speed"]
 
@@ -54,7 +55,7 @@ def check_bracket_options(layout, pursuers, options) -> tuple[float, float]:
     """Validate the options of a `critical_speed` before any work; `(tol, k_max)` as floats."""
     tol, k_max = fraction("tol", options["tol"]), positive("k_max", options["k_max"])
     count("scan", options["scan"], 0)
-    count("max_rounds", options.get("max_rounds", 16), 1)
+    count("max_rounds", options.get("max_rounds", MAX_ROUNDS), 1)
     if options["method"] not in METHODS:
         raise InvalidInputError(f"method must be one of {METHODS}, got {options['method']!r}")
     check_evader_method(options["evader"])

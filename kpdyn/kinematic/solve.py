@@ -20,7 +20,7 @@ from .formations import GroupCache
 from .grid_strategy import search_grid_strategies
 from .paper import paper_catalog
 from .strategy import Caps, Strategy, Tolerances, export_strategy
-from .synthesis import synthesise
+from .synthesis import MAX_ROUNDS, STEADY_ROUNDS, synthesise
 from .transitions import bottleneck_kernel, distance_matrix, greedy_bottleneck
 
 __all__ = ["Solution", "solve", "solve_with", "OUTCOMES", "METHODS"]
@@ -142,7 +142,7 @@ def _hub_roots(syn, hub_index):
     return hub, roots
 
 
-def solve(game: Game, *, method: str = "general", tol: float = MARGIN_TOL, max_rounds: int = 16,
+def solve(game: Game, *, method: str = "general", tol: float = MARGIN_TOL, max_rounds: int = MAX_ROUNDS,
           evader: str = "auto", h: float | None = None, progress=None, keep_partial: bool = True) -> Solution:
     """Decide `game`: evader certificate first, else synthesise and check a pursuer strategy.
 
@@ -151,8 +151,10 @@ def solve(game: Game, *, method: str = "general", tol: float = MARGIN_TOL, max_r
     (`kinematic.grid_strategy`, with guards for m > 1); `method="formations"` is the same without
     the grid attractor (the strategy class the dynamic layer plays); `method="paper"` uses only the
     paper's chain of formations and its greedy assignment. `tol` (relative to the layout diameter,
-    in (0, 1)) is the least blocking margin; `max_rounds` (>= 1) bounds the rounds of the synthesis (the rank of its
-    nodes) and of the one-pursuer grid attractor that follows where the synthesis finds no hub.
+    in (0, 1)) is the least blocking margin; `max_rounds` (>= 1, default 32) bounds the rounds of the synthesis
+    (the rank of its nodes): after 16 a round runs only while the one before reached some target at more
+    anchors than ever before (`synthesis.STEADY_ROUNDS`); the one-pursuer grid attractor that follows
+    where the synthesis finds no hub gets at most 16 rounds.
 
     `evader` picks the evader certificates (`kinematic.evader_verdict`): `"auto"` tries the
     angular one first and, when no pursuer win is certified and `m = 1`, the grid safe set with
@@ -283,7 +285,7 @@ def _pursuer_side(game, method, tol, max_rounds, lanes, model, checker, limits, 
     grid = None
     if syn.hub is None and model is None and method == "general":
         with timings("grid strategy"):  # formations miss anchors where no one point blocks every lane
-            grid = search_grid_strategies(game, tol=tol, max_rounds=max_rounds)
+            grid = search_grid_strategies(game, tol=tol, max_rounds=min(max_rounds, STEADY_ROUNDS))
         stats.update({f"grid {key}": value for key, value in grid.stats.items()})
     grid_note = f", {grid.message}" if grid is not None else ""
     if not syn.nodes and not (grid is not None and grid.success):

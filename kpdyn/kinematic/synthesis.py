@@ -32,7 +32,15 @@ from ._synthesis_kernels import answering_pairs, best_answers
 from .regions import exit_steps, lane_set, level_hull, margins, paired_margins
 from .transitions import bottleneck_assignment, bottleneck_batch, bottleneck_kernel, bottleneck_values
 
-__all__ = ["SynthesisNode", "Synthesis", "synthesise", "KinematicModel"]
+__all__ = ["SynthesisNode", "Synthesis", "synthesise", "KinematicModel", "MAX_ROUNDS", "STEADY_ROUNDS"]
+
+# the default bound on rounds (a strategy's highest rank); rounds past STEADY_ROUNDS run only while
+# they gain: some target becomes reached at more anchors than any target was before. A hub often
+# appears in a cascade after many rounds without gain ((11, 5) at 0.2103: every target at one anchor
+# for 12 rounds, then 3, 4, 7, 8 and 11 anchors in rounds 13-17), while a search that stalls stops
+# where it always did
+MAX_ROUNDS = 32
+STEADY_ROUNDS = 16
 
 
 class KinematicModel:
@@ -106,8 +114,8 @@ def _permutations(m: int) -> np.ndarray:
 
 class _Synthesiser:
     def __init__(self, game: Game, targets, *, tol: float, max_rounds: int, assignment, fan_out: int,
-                 model=None):
-        self.game, self.targets, self.max_rounds = game, targets, max_rounds
+                 model=None, steady_rounds: int = STEADY_ROUNDS):
+        self.game, self.targets, self.max_rounds, self.steady_rounds = game, targets, max_rounds, steady_rounds
         self.progress = None  # progress(rounds, nodes) after each round, set by synthesise
         self.model = model or KinematicModel(game)
         self.assignment = assignment
@@ -346,6 +354,7 @@ class _Synthesiser:
                     reached[s, w] = True
         rounds = 0
         hub = self._hub(reached)
+        most = int(reached.sum(axis=0).max(initial=0))  # the most anchors any target is reached at
         while hub is None and rounds < self.max_rounds:
             rounds += 1
             snapshot = self._pools()
@@ -366,7 +375,9 @@ class _Synthesiser:
             hub = self._hub(reached, priority)
             if self.progress is not None:
                 self.progress(rounds, len(self.nodes))
-            if not added:
+            now = int(reached.sum(axis=0).max(initial=0))
+            gained, most = now > most, max(most, now)
+            if not added or (rounds >= self.steady_rounds and not gained):
                 break
         return Synthesis(self.nodes, self.targets, hub, rounds, self.searches, reached)
 
@@ -430,9 +441,13 @@ class _Synthesiser:
         return next((int(w) for w in (priority if priority is not None else range(len(full))) if full[w]), None)
 
 
-def synthesise(game: Game, targets, labels=None, *, tol: float = 1e-9, max_rounds: int = 16,
-               assignment=bottleneck_kernel, fan_out: int = 3, model=None, progress=None) -> Synthesis:
+def synthesise(game: Game, targets, labels=None, *, tol: float = 1e-9, max_rounds: int = MAX_ROUNDS,
+               assignment=bottleneck_kernel, fan_out: int = 3, model=None, progress=None,
+               steady_rounds: int = STEADY_ROUNDS) -> Synthesis:
     """Grow ranked nodes from the close-in `targets` (list of `(m, 2)`) towards all of them.
+
+    At most `max_rounds` rounds (the strategy's highest rank); after `steady_rounds`, a round runs
+    only if the one before it gained (some target reached at more anchors than ever before).
 
     `tol` (relative to the layout diameter) is the least blocking margin and the reach slack;
     `assignment(starts, targets) -> (perm, cost)` pairs pursuers with target points; `fan_out`
@@ -441,6 +456,6 @@ def synthesise(game: Game, targets, labels=None, *, tol: float = 1e-9, max_round
     `progress(rounds, nodes)` is called after each round.
     """
     syn = _Synthesiser(game, [np.asarray(t, float) for t in targets], tol=tol, max_rounds=max_rounds,
-                       assignment=assignment, fan_out=fan_out, model=model)
+                       assignment=assignment, fan_out=fan_out, model=model, steady_rounds=steady_rounds)
     syn.progress = progress
     return syn.run(labels or [str(i) for i in range(len(targets))])
