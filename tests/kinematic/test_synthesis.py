@@ -112,6 +112,22 @@ def test_no_rounds_means_close_ins_only(one_pursuer):
     assert syn.hub is None and len(syn.nodes) < len(full.nodes)
 
 
+def test_rounds_past_the_steady_ones_run_only_while_they_gain():
+    """(6, 3) at k = 0.3: the most anchors any target is reached at goes 2, 5, 5, 5 and the hub
+    comes in round 4. Past `steady_rounds`, a round runs only after a round that gained, so with
+    2 steady rounds the search stops after round 2 (no gain), with 4 it finds the hub, and
+    `max_rounds` stays a hard bound."""
+    game = kpdyn.Game(kpdyn.regular_polygon(6), 3, 0.3)
+    full = _synthesis(game)
+    assert full.hub is not None and full.rounds == 4
+    stalled = _synthesis(game, steady_rounds=2)
+    assert stalled.hub is None and stalled.rounds == 2
+    assert _synthesis(game, steady_rounds=1).rounds == 2  # round 1 gained (2 -> 5 anchors), round 2 did not
+    assert _synthesis(game, steady_rounds=4).hub == full.hub
+    capped = _synthesis(game, max_rounds=3)
+    assert capped.hub is None and capped.rounds == 3
+
+
 def test_progress_reports_every_round(two_pursuers):
     game, full = two_pursuers
     calls = []
