@@ -30,19 +30,19 @@ def solve(game: Game, *, limits=None, method: str = "general", tol: float = MARG
     acceleration-bounded pursuers (`kpdyn.dynamic.solve`), else the kinematic game
     (`kpdyn.kinematic.solve`, which documents every option).
 
-    `method`: "general", "formations" or "paper"; `tol`: least blocking margin, relative to the layout diameter,
-    in (0, 1); `max_rounds` (>= 1): highest rank of the strategy (rounds past 16 run only while they gain); `evader`: "auto", "angular",
-    "grid" or "none", with grid cell side `h` (distance units); `progress`: None, True (lines on
-    stderr for a long run) or `progress(phase, seconds)`; `cruise_ladder` (dynamic game only):
-    fractions of the pursuer speed to try when full speed is not certified; `creep` (dynamic game
-    only): braking time from the creep speed of repositions and close-ins, as a fraction of the
-    shortest pass time (None: they go at full speed); `position_error` (distance) and
-    `reaction_delay` (time), dynamic game only: execution errors the strategy must tolerate;
-    `dynamic_cells` (dynamic game only): `(hx, hv)`, the position (distance) and velocity
-    (distance / time) cell sides of the position-velocity evader grid (default
-    `kpdyn.dynamic.evader.default_cells`); a ring certificate (`kpdyn.dynamic.ring`) is tried
-    before the grid. `keep_partial=False`: an undecided solution without a hub carries no partial
-    strategy (none is exported or checked).
+    `method`: "general", "formations" or "paper"; `tol`: least blocking margin, relative to the
+    layout diameter, in (0, 1); `max_rounds` (>= 1): highest rank of the strategy (rounds past 16
+    run only while they gain); `evader`: "auto", "angular", "grid" or "none", with grid cell side
+    `h` (distance units); `progress`: None, True (lines on stderr for a long run) or
+    `progress(phase, seconds)`; `cruise_ladder` (dynamic game only): fractions of the pursuer speed
+    to try when full speed is not certified; `creep` (dynamic game only): braking time from the
+    creep speed of repositions and close-ins, as a fraction of the shortest pass time (None: they go
+    at full speed); `position_error` (distance) and `reaction_delay` (time), dynamic game only:
+    execution errors the strategy must tolerate; `dynamic_cells` (dynamic game only): `(hx, hv)`,
+    the position (distance) and velocity (distance / time) cell sides of the position-velocity
+    evader grid (default `kpdyn.dynamic.evader.default_cells`); a ring certificate
+    (`kpdyn.dynamic.ring`) is tried before the grid. `keep_partial=False`: an undecided solution
+    without a hub carries no partial strategy (none is exported or checked).
 
     Refused up front (`InvalidInputError`): more than `n(n-1)` pursuers for `n` anchors, and a
     pursuer-strategy search beyond `n = 64` anchors (`n = 32` with two or more pursuers).

@@ -110,9 +110,9 @@ NOT_RUN = {  # times on 2 shared cores
     "kpdyn critical-speed --layout regular:11 --pursuers 5 --tol 1e-3 --workers 2":
         "8 minutes on both cores (README)",
     "kpdyn critical-speed --layout regular:12 --pursuers 6 --tol 1e-3 --workers 2":
-        "18 minutes on both cores (README)",
+        "19 minutes on both cores (README)",
     "kpdyn critical-speed --layout regular:13 --pursuers 6 --tol 1e-3 --workers 2":
-        "over 20 minutes on both cores (README)",
+        "46 minutes on both cores (README)",
     "kpdyn sweep examples/study_pentagon_hexagon.toml": "1080 cells: hours on 2 cores (README, Studies)",
     "kpdyn sweep STUDY.toml --scheduler tcp://host:8786": "needs a running dask.distributed scheduler",
     "python examples/03_dynamic_speed_curve.py --out k_star.png":  # its --quick runs as the example test's
