@@ -281,7 +281,7 @@ def _pursuer_side(game, method, tol, max_rounds, lanes, model, checker, limits, 
         syn = synthesise(game, targets, labels, tol=tol, max_rounds=max_rounds, assignment=assignment, model=model,
                          progress=round_done if timings.progress is not None else None)
     stats = {"formations": len(catalog), "rounds": syn.rounds, "synthesis nodes": len(syn.nodes),
-             "line searches": syn.line_searches, "group solves": cache.solves}
+             "line searches": syn.line_searches, "group solves": cache.solves, "symmetric synthesis": syn.symmetric}
     grid = None
     if syn.hub is None and model is None and method == "general":
         with timings("grid strategy"):  # formations miss anchors where no one point blocks every lane
@@ -307,7 +307,7 @@ def _pursuer_side(game, method, tol, max_rounds, lanes, model, checker, limits, 
         elif syn.hub is not None:
             hub, roots = _hub_roots(syn, syn.hub)
             strategy = export_strategy(syn, roots, hub, caps, tolerates)
-            message = f"pursuers win from every start: hub '{labels[syn.hub]}' is a node at every anchor"
+            message = f"pursuers win from every start: hub '{syn.labels[syn.hub]}' is a node at every anchor"
         else:
             strategy = export_strategy(syn, [(i, range(game.pursuers)) for i in range(len(syn.nodes))], caps=caps,
                                        tolerates=tolerates)

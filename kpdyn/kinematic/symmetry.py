@@ -15,24 +15,41 @@ from scipy.spatial import cKDTree
 
 from ..layout import Layout
 
-__all__ = ["Symmetry", "layout_symmetries", "SYMMETRY_TOL"]
+__all__ = ["Symmetry", "layout_symmetries", "anchor_rotations", "rotation_closure", "configuration_images",
+           "SYMMETRY_TOL", "IMAGE_TOL"]
 
 # anchors count as mapped onto each other within this fraction of the layout's diameter: far above
 # the rounding of a rotation (~1e-16), far below any anchor spacing kpdyn accepts
 SYMMETRY_TOL = 1e-9
+# a configuration counts as another's image within this fraction of the diameter: far above the
+# rounding of a rotation, far below the synthesis's least margin and reach slack (1e-9), so a node
+# moved onto the image configuration keeps its margins up to 1e-12 of the diameter
+IMAGE_TOL = 1e-12
 
 
 @dataclass(frozen=True, eq=False)
 class Symmetry:
-    """The isometry `x -> centre + matrix (x - centre)`; it maps anchor `i` to anchor `perm[i]`."""
+    """The isometry `x -> centre + matrix (x - centre)`; it maps anchor `i` to anchor `perm[i]`.
+
+    An image within `snap` of one of `anchors` is that anchor exactly: a pursuer standing on an
+    anchor stays on it (with capture radius 0 a capture is `distance <= 0`, which rounding breaks).
+    """
 
     perm: tuple[int, ...]
     matrix: np.ndarray
     centre: np.ndarray
+    anchors: np.ndarray | None = None
+    snap: float = 0.0
 
     def apply(self, points) -> np.ndarray:
         """Images of `points (..., 2)`."""
-        return self.centre + (np.asarray(points, dtype=float) - self.centre) @ self.matrix.T
+        out = self.centre + (np.asarray(points, dtype=float) - self.centre) @ self.matrix.T
+        if self.anchors is not None and out.size:
+            d = np.linalg.norm(out[..., None, :] - self.anchors, axis=-1)  # (..., n)
+            near = d.argmin(axis=-1)
+            on = d.min(axis=-1) <= self.snap
+            out[on] = self.anchors[near[on]]
+        return out
 
 
 def _candidates(d_ref: np.ndarray, d_to: np.ndarray):
@@ -67,5 +84,86 @@ def layout_symmetries(layout: Layout, *, tol: float = SYMMETRY_TOL) -> list[Symm
                 continue
             if np.array_equal(perm, np.arange(len(perm))):
                 continue  # the identity
-            found.append(Symmetry(tuple(int(i) for i in perm), q, centre))
+            found.append(Symmetry(tuple(int(i) for i in perm), q, centre, p, eps))
     return found
+
+
+def anchor_rotations(layout: Layout, *, tol: float = SYMMETRY_TOL) -> list[Symmetry] | None:
+    """Rotations `g[s]` with `g[s]` mapping anchor 0 to anchor `s`, closed under composition
+    (`g[s] g[u] = g[g[s].perm[u]]`), or None if the layout has no such group (a regular polygon
+    has one: its n rotations). `g[0]` is the identity."""
+    n = layout.n
+    centre = layout.anchors.mean(axis=0)
+    found = {0: Symmetry(tuple(range(n)), np.eye(2), centre, layout.anchors, tol * layout.scale)}
+    for g in layout_symmetries(layout, tol=tol):
+        if np.linalg.det(g.matrix) > 0:
+            found.setdefault(g.perm[0], g)
+    if n < 2 or len(found) != n:
+        return None
+    rotations = [found[s] for s in range(n)]
+    perm = np.array([g.perm for g in rotations])  # (n, n)
+    # g[s] after g[u] sends anchor i to perm[s, perm[u, i]]; it must be g[perm[s, u]]
+    if not np.array_equal(perm[:, perm], perm[perm]):
+        return None
+    return rotations
+
+
+def rotation_closure(rotations: list[Symmetry], configurations: np.ndarray, scale: float, *,
+                     tol: float = IMAGE_TOL):
+    """`configurations (W, m, 2)` with the images under `rotations` that are not among them (to
+    within `tol * scale`, up to the order of points) appended, and `added`: `(w, s)` per appended
+    configuration, the image of configuration `w` under `rotations[s]`."""
+    x = np.asarray(configurations, dtype=float)
+    eps = tol * scale
+    out, added = list(x), []
+    centroids = list(x.mean(axis=1))
+    for w in range(len(x)):
+        for s, g in enumerate(rotations[1:], start=1):
+            moved = g.apply(x[w])
+            centroid = moved.mean(axis=0)
+            near = np.flatnonzero(np.hypot(*(np.array(centroids) - centroid).T) <= eps)
+            if not any(_rows_onto(moved, out[c], eps) is not None for c in near):
+                out.append(moved)
+                centroids.append(centroid)
+                added.append((w, s))
+    return np.array(out).reshape(-1, *x.shape[1:]), added
+
+
+def configuration_images(rotations: list[Symmetry], configurations: np.ndarray, scale: float, *,
+                         tol: float = IMAGE_TOL):
+    """Where each rotation sends each configuration `(W, m, 2)`, as configurations of the list.
+
+    Returns `(image, rows)`, `(n, W)` and `(n, W, m)`: `rotations[s]` maps point `i` of
+    configuration `w` to within `tol * scale` of point `rows[s, w, i]` of configuration
+    `image[s, w]` (each `image[s]` a permutation), or None if some image is not in the list.
+    """
+    x = np.asarray(configurations, dtype=float)
+    W, m = x.shape[:2]
+    eps = tol * scale
+    tree = cKDTree(x.mean(axis=1))
+    image, rows = np.zeros((len(rotations), W), dtype=int), np.zeros((len(rotations), W, m), dtype=int)
+    for s, g in enumerate(rotations):
+        moved, used = g.apply(x), set()
+        for w, candidates in enumerate(tree.query_ball_point(moved.mean(axis=1), eps)):
+            for c in sorted(candidates):  # equal configurations in the list: each image used once
+                match = None if c in used else _rows_onto(moved[w], x[c], eps)
+                if match is not None:
+                    image[s, w], rows[s, w] = c, match
+                    used.add(c)
+                    break
+            else:
+                return None
+    return image, rows
+
+
+def _rows_onto(a: np.ndarray, b: np.ndarray, eps: float):
+    """A bijection `f` of rows with `|a[i] - b[f[i]]| <= eps` (greedy, nearest free row), or None."""
+    free = list(range(len(b)))
+    out = []
+    for point in a:
+        d = [float(np.hypot(*(point - b[j]))) for j in free]
+        best = int(np.argmin(d))
+        if d[best] > eps:
+            return None
+        out.append(free.pop(best))
+    return np.array(out, dtype=int)

@@ -30,6 +30,7 @@ import numpy as np
 from ..game import Game
 from ._synthesis_kernels import answering_pairs, best_answers
 from .regions import exit_steps, lane_set, level_hull, margins, paired_margins
+from .symmetry import anchor_rotations, configuration_images, rotation_closure
 from .transitions import bottleneck_assignment, bottleneck_batch, bottleneck_kernel, bottleneck_values
 
 __all__ = ["SynthesisNode", "Synthesis", "synthesise", "KinematicModel", "MAX_ROUNDS", "STEADY_ROUNDS"]
@@ -74,6 +75,7 @@ class SynthesisNode:
 
     `reposition` and `responses[t]` are `(node id, perm)`: pursuer `j` moves to pursuer `perm[j]`
     of that node. `held[t] = j`: pursuer `j` blocks the lane to `t` throughout the reposition.
+    `target = (w, rows)` if the node stands exactly on target `w`: pursuer `j` at its point `rows[j]`.
     """
 
     anchor: int
@@ -83,6 +85,7 @@ class SynthesisNode:
     responses: dict = field(default_factory=dict)
     held: dict = field(default_factory=dict)
     origin: str = ""
+    target: tuple | None = None
 
 
 @dataclass
@@ -95,6 +98,8 @@ class Synthesis:
     rounds: int
     line_searches: int
     reached: np.ndarray  # (n, len(targets)) bool: target certified at anchor
+    labels: list = field(default_factory=list)  # per target
+    symmetric: bool = False  # grown at anchor 0 only, the other anchors' nodes its rotations
 
 
 # unit directions (2, D) of the projections that pre-filter answering nodes
@@ -112,10 +117,49 @@ def _permutations(m: int) -> np.ndarray:
     return np.arange(m)[None, :]
 
 
+class _Rotations:
+    """The rotations of a layout that map anchor 0 onto every anchor (`symmetry.anchor_rotations`),
+    with the synthesis targets closed under them (`symmetry.rotation_closure`) and mapped onto
+    each other (`symmetry.configuration_images`).
+
+    Rotation `s` sends anchor `t` to `perm[s, t]` and point `i` of target `w` to point
+    `rows[s, w, i]` of target `image[s, w]`.
+    """
+
+    def __init__(self, rotations, targets, labels, images):
+        self.rotations, self.targets, self.labels = rotations, targets, labels
+        self.perm = np.array([g.perm for g in rotations])
+        self.image, self.rows = images
+
+    @classmethod
+    def of(cls, game: Game, targets, labels):
+        """None unless the layout has such rotations (and there are targets)."""
+        rotations = anchor_rotations(game.layout)
+        if rotations is None or not len(targets):
+            return None
+        scale = game.layout.scale
+        # the identity puts points within rounding of an anchor onto it (a capture at r = 0)
+        closed, added = rotation_closure(rotations, rotations[0].apply(np.array(targets)), scale)
+        labels = list(labels) + [f"{labels[w]} turned to anchor {s}" for w, s in added]
+        images = configuration_images(rotations, closed, scale)
+        return None if images is None else cls(rotations, list(closed), labels, images)
+
+    def spread(self, reached: np.ndarray) -> np.ndarray:
+        """`reached (n, W)` with every row the rotation of row 0."""
+        out = reached.copy()
+        for s in range(1, len(out)):
+            out[s, self.image[s]] = reached[0]
+        return out
+
+
 class _Synthesiser:
     def __init__(self, game: Game, targets, *, tol: float, max_rounds: int, assignment, fan_out: int,
-                 model=None, steady_rounds: int = STEADY_ROUNDS):
+                 model=None, steady_rounds: int = STEADY_ROUNDS, rotations=None):
         self.game, self.targets, self.max_rounds, self.steady_rounds = game, targets, max_rounds, steady_rounds
+        # with rotations, only anchor 0 is searched and every other anchor gets the images of its nodes
+        self.rotations: _Rotations | None = rotations
+        self._copies: dict[int, list[int]] = {}  # anchor-0 node -> its images, per anchor
+        self._base_of: dict[int, int] = {}  # image -> the anchor-0 node it is an image of
         self.progress = None  # progress(rounds, nodes) after each round, set by synthesise
         self.model = model or KinematicModel(game)
         self.assignment = assignment
@@ -150,6 +194,40 @@ class _Synthesiser:
         self.born.append(born)
         self.by_anchor[node.anchor].append(len(self.nodes) - 1)
         return len(self.nodes) - 1
+
+    def _spread(self, reached: np.ndarray, first: int) -> np.ndarray:
+        """With rotations: add the images at every other anchor of the anchor-0 nodes from id
+        `first` on, and return `reached` with the other anchors' rows filled in by rotation."""
+        if self.rotations is None:
+            return reached
+        base = range(first, len(self.nodes))
+        for b in base:
+            self._copies[b] = [b] + [-1] * (self.n - 1)
+        for s in range(1, self.n):
+            for b in base:
+                self._copies[b][s] = self.add(self._image(b, s), self.born[b])
+                self._base_of[self._copies[b][s]] = b
+        return self.rotations.spread(reached)
+
+    def _image(self, b: int, s: int) -> SynthesisNode:
+        """Rotation `s` of anchor-0 node `b`: its edges go to the images of its edges' nodes, and a
+        node on a target stands exactly on the target's image (so that hubs match exactly)."""
+        node, rot = self.nodes[b], self.rotations
+        perm = rot.perm[s]
+        if node.target is not None:
+            w, rows = node.target
+            image, rows = int(rot.image[s, w]), rot.rows[s, w][rows]
+            positions, target = self.targets[image][rows].copy(), (image, rows)
+        else:
+            positions, target = rot.rotations[s].apply(node.positions), None
+
+        def of(edge):
+            j, labels = edge
+            return self._copies[self._base_of.get(j, j)][int(perm[self.nodes[j].anchor])], labels
+
+        return SynthesisNode(s, positions, node.rank, None if node.reposition is None else of(node.reposition),
+                             {int(perm[t]): of(edge) for t, edge in node.responses.items()},
+                             {int(perm[t]): j for t, j in node.held.items()}, node.origin, target)
 
     # -- exact line searches, a batch at a time ------------------------------------------------
     def _hold_steps(self, s, y, d, floor, m0, m1):
@@ -320,12 +398,13 @@ class _Synthesiser:
                 else:
                     responses[t] = answer[b][li]
             node = SynthesisNode(s, x[b].copy(), -1, (y_id, np.arange(self.m)), responses, held,
-                                 f"towards target {w}")
+                                 f"towards target {w}", (w, perm[live[b]].copy()) if hit[b] else None)
             out[live[b]] = (node, float(remaining[b]), bool(hit[b]))
         return out
 
-    def _pools(self):
-        """Per anchor `s`: every node at the targets of lanes out of `s`, in order of node id.
+    def _pools(self, anchors):
+        """Per anchor `s` of `anchors` (None for the others): every node at the targets of lanes
+        out of `s`, in order of node id.
 
         Nodes are only ever added, so a later round's pool extends an earlier one's: what was
         worked out against a prefix of a pool (`_answerers`) stays valid.
@@ -333,13 +412,13 @@ class _Synthesiser:
         positions = np.array([node.positions for node in self.nodes]).reshape(-1, self.m, 2)
         shadows = np.sort(positions @ _DIRECTIONS, axis=1)  # (N, m, D): sorted projections
         anchor = np.array([node.anchor for node in self.nodes], dtype=int)
-        pools = []
-        for s in range(self.n):
+        pools = [None] * self.n
+        for s in anchors:
             lane_at = np.full(self.n, -1)
             lane_at[self.lanes[s].targets] = np.arange(len(self.lanes[s]))
             ids = np.flatnonzero(lane_at[anchor] >= 0)
             lane_of = lane_at[anchor[ids]]
-            pools.append((positions[ids], self.reach[s][lane_of], ids, shadows[ids], lane_of))
+            pools[s] = (positions[ids], self.reach[s][lane_of], ids, shadows[ids], lane_of)
         return pools
 
     # -- rounds ------------------------------------------------------------------------------
@@ -347,22 +426,24 @@ class _Synthesiser:
         n, nt = self.n, len(self.targets)
         reached = np.zeros((n, nt), dtype=bool)
         best = [{} for _ in range(n)]  # per anchor: target -> movers -> (node id, remaining distance)
-        for s in range(n):
+        anchors = [0] if self.rotations is not None else range(n)
+        for s in anchors:
             for w, x in enumerate(self.targets):
                 if self.closes_in(s, x):
-                    self.add(SynthesisNode(s, x.copy(), 0, origin=labels[w]))
+                    self.add(SynthesisNode(s, x.copy(), 0, origin=labels[w], target=(w, np.arange(self.m))))
                     reached[s, w] = True
+        reached = self._spread(reached, 0)
         rounds = 0
         hub = self._hub(reached)
         most = int(reached.sum(axis=0).max(initial=0))  # the most anchors any target is reached at
         while hub is None and rounds < self.max_rounds:
             rounds += 1
-            snapshot = self._pools()
-            added = 0
+            snapshot = self._pools(anchors)
+            first, added = len(self.nodes), 0
             # if several targets become hubs in this round, take the one nearest to being a hub
             # when the round began (the paper's figure 1: the cut formation, not anchor 0's)
             priority = sorted(range(nt), key=lambda w: -int(reached[:, w].sum()))
-            for s in range(n):
+            for s in anchors:
                 fresh = [i for i in self.by_anchor[s] if self.born[i] == rounds - 1]
                 # everybody moves first; one pursuer alone only towards targets that did not
                 # reach (a lone mover never reaches: the others stay where they are)
@@ -372,6 +453,7 @@ class _Synthesiser:
                         added += self._advance(s, open_targets, phase, fresh, best[s], reached, snapshot, rounds)
                 if reached.all(axis=0).any():  # a hub: the rest of the round is not needed
                     break
+            reached = self._spread(reached, first)
             hub = self._hub(reached, priority)
             if self.progress is not None:
                 self.progress(rounds, len(self.nodes))
@@ -379,7 +461,8 @@ class _Synthesiser:
             gained, most = now > most, max(most, now)
             if not added or (rounds >= self.steady_rounds and not gained):
                 break
-        return Synthesis(self.nodes, self.targets, hub, rounds, self.searches, reached)
+        return Synthesis(self.nodes, self.targets, hub, rounds, self.searches, reached, labels,
+                         self.rotations is not None)
 
     def _advance(self, s, targets, groups, fresh, best, reached, snapshot, rounds) -> int:
         """Best new node at `s` towards each of `targets` for each mover group; nodes added.
@@ -443,7 +526,7 @@ class _Synthesiser:
 
 def synthesise(game: Game, targets, labels=None, *, tol: float = 1e-9, max_rounds: int = MAX_ROUNDS,
                assignment=bottleneck_kernel, fan_out: int = 3, model=None, progress=None,
-               steady_rounds: int = STEADY_ROUNDS) -> Synthesis:
+               steady_rounds: int = STEADY_ROUNDS, symmetric: bool = True) -> Synthesis:
     """Grow ranked nodes from the close-in `targets` (list of `(m, 2)`) towards all of them.
 
     At most `max_rounds` rounds (the strategy's highest rank); after `steady_rounds`, a round runs
@@ -454,8 +537,23 @@ def synthesise(game: Game, targets, labels=None, *, tol: float = 1e-9, max_round
     new nodes nearest to a target are tried as starting points towards it each round; `model`
     (default `KinematicModel(game)`) gives the regions, reaches and close-in test;
     `progress(rounds, nodes)` is called after each round.
+
+    `symmetric`: on a layout whose rotations map anchor 0 onto every anchor (a regular polygon),
+    close the targets under the rotations (images not among them are added, labelled "... turned
+    to anchor s"), search anchor 0 alone and give every other anchor the rotated images of its
+    nodes: n times fewer line searches. Only for the kinematic model with
+    the bottleneck assignment (rotations map its regions, reaches and assignments onto each other);
+    the result says whether it was used (`Synthesis.symmetric`). Every strategy is checked after
+    export as before; the images only change rounding.
     """
-    syn = _Synthesiser(game, [np.asarray(t, float) for t in targets], tol=tol, max_rounds=max_rounds,
-                       assignment=assignment, fan_out=fan_out, model=model, steady_rounds=steady_rounds)
+    targets = [np.asarray(t, float) for t in targets]
+    labels = list(labels or [str(i) for i in range(len(targets))])
+    rotations = None
+    if symmetric and model is None and assignment is bottleneck_kernel:
+        rotations = _Rotations.of(game, targets, labels)
+        if rotations is not None:
+            targets, labels = rotations.targets, rotations.labels
+    syn = _Synthesiser(game, targets, tol=tol, max_rounds=max_rounds, assignment=assignment, fan_out=fan_out,
+                       model=model, steady_rounds=steady_rounds, rotations=rotations)
     syn.progress = progress
-    return syn.run(labels or [str(i) for i in range(len(targets))])
+    return syn.run(labels)

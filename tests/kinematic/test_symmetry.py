@@ -7,7 +7,7 @@ import kpdyn
 from kpdyn.kinematic.catalog import formation_catalog
 from kpdyn.kinematic.formations import GroupCache
 from kpdyn.kinematic.regions import margins
-from kpdyn.kinematic.symmetry import layout_symmetries
+from kpdyn.kinematic.symmetry import anchor_rotations, configuration_images, layout_symmetries, rotation_closure
 
 
 @pytest.mark.parametrize("n", [3, 4, 5, 8, 12])
@@ -71,3 +71,43 @@ def test_one_search_per_orbit(monkeypatch):
     found = catalog.formations_of(game, "anchor", [(s,) for s in range(8)], GroupCache(game))
     assert calls == ["anchor 0"]
     assert [f.label for f in found] == [f"anchor {s}" for s in range(8)]
+
+
+@pytest.mark.parametrize("n", [3, 5, 8, 13])
+def test_anchor_rotations_send_anchor_zero_everywhere_and_compose(n):
+    layout = kpdyn.regular_polygon(n).transformed(rotation=0.7, shift=(-1.0, 4.0), scale=2.0)
+    rotations = anchor_rotations(layout)
+    assert rotations is not None and len(rotations) == n
+    perm = np.array([g.perm for g in rotations])
+    assert list(perm[:, 0]) == list(range(n)) and list(perm[0]) == list(range(n))
+    for s in range(n):
+        assert np.linalg.det(rotations[s].matrix) == pytest.approx(1.0, abs=1e-12)
+        for u in range(n):  # g[s] after g[u] is g[perm[s, u]]
+            assert list(perm[s][perm[u]]) == list(perm[perm[s, u]])
+        # an image of an anchor is that anchor exactly (snapped), other points move by the rotation
+        assert np.array_equal(rotations[s].apply(layout.anchors), layout.anchors[perm[s]])
+
+
+def test_no_anchor_rotations_without_a_transitive_rotation_group():
+    rng = np.random.default_rng(3)
+    assert anchor_rotations(kpdyn.Layout(rng.uniform(size=(5, 2)))) is None
+    # a rectangle's half turn sends anchor 0 to anchor 2 only
+    assert anchor_rotations(kpdyn.Layout([[0, 0], [2, 0], [2, 1], [0, 1]])) is None
+
+
+def test_closure_adds_the_missing_images_and_images_match_rows():
+    layout = kpdyn.regular_polygon(6)
+    rotations = anchor_rotations(layout)
+    rng = np.random.default_rng(11)
+    a = rng.uniform(-0.5, 0.5, size=(2, 2))
+    # a and its half turn, the latter with its rows swapped: the closure adds the other four turns
+    configurations = np.array([a, rotations[3].apply(a)[::-1]])
+    assert configuration_images(rotations, configurations, layout.scale) is None  # not closed
+    closed, added = rotation_closure(rotations, configurations, layout.scale)
+    assert len(closed) == 6 and sorted(s for _, s in added) == [1, 2, 4, 5]
+    image, rows = configuration_images(rotations, closed, layout.scale)
+    for s, g in enumerate(rotations):
+        assert sorted(image[s]) == list(range(6))  # each rotation permutes the configurations
+        for w in range(6):
+            assert np.allclose(g.apply(closed[w]), closed[image[s, w]][rows[s, w]], atol=1e-12)
+    assert list(image[3][:2]) == [1, 0] and list(rows[3, 0]) == [1, 0]

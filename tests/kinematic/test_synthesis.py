@@ -98,11 +98,16 @@ def test_exported_hub_strategy_passes_the_independent_checker(case, request):
 
 def test_below_the_angular_bound_one_pursuer_gets_no_node():
     """k = 0.7 < cos(pi/5) = 0.809: one pursuer's arc 2 arcsin(0.7) cannot cover the 108 degrees of
-    lanes out of a pentagon anchor, so nothing closes in and nothing can be grown."""
+    lanes out of a pentagon anchor, so nothing blocks and nothing can be grown: the only nodes are
+    the pursuer standing on the ball's anchor (a capture; the formation against the lanes leaving
+    the other four anchors)."""
     game = kpdyn.Game(PENTAGON, 1, 0.7)
     assert 2 * math.asin(0.7) < 3 * math.pi / 5
     syn = _synthesis(game)
-    assert syn.nodes == [] and syn.hub is None and not syn.reached.any()
+    assert syn.hub is None and syn.rounds <= 1
+    for node in syn.nodes:
+        assert node.rank == 0 and np.array_equal(node.positions[0], PENTAGON.anchors[node.anchor])
+    assert sorted(node.anchor for node in syn.nodes) == list(range(5))
 
 
 def test_no_rounds_means_close_ins_only(one_pursuer):
@@ -113,19 +118,20 @@ def test_no_rounds_means_close_ins_only(one_pursuer):
 
 
 def test_rounds_past_the_steady_ones_run_only_while_they_gain():
-    """(6, 3) at k = 0.3: the most anchors any target is reached at goes 2, 5, 5, 5 and the hub
-    comes in round 4. Past `steady_rounds`, a round runs only after a round that gained, so with
-    2 steady rounds the search stops after round 2 (no gain), with 4 it finds the hub, and
-    `max_rounds` stays a hard bound."""
-    game = kpdyn.Game(kpdyn.regular_polygon(6), 3, 0.3)
-    full = _synthesis(game)
-    assert full.hub is not None and full.rounds == 4
-    stalled = _synthesis(game, steady_rounds=2)
+    """(7, 3) at k = 0.44: round 1 gains (a target is reached at more anchors), round 2 does not,
+    and the hub comes in round 3. Past `steady_rounds`, a round runs only after a round that
+    gained, so with 2 steady rounds the search stops after round 2, with 3 it finds the hub, and
+    `max_rounds` stays a hard bound. Searched at every anchor: the rotation-symmetric search
+    (below) takes other rounds."""
+    game = kpdyn.Game(kpdyn.regular_polygon(7), 3, 0.44)
+    full = _synthesis(game, symmetric=False)
+    assert full.hub is not None and full.rounds == 3
+    stalled = _synthesis(game, symmetric=False, steady_rounds=2)
     assert stalled.hub is None and stalled.rounds == 2
-    assert _synthesis(game, steady_rounds=1).rounds == 2  # round 1 gained (2 -> 5 anchors), round 2 did not
-    assert _synthesis(game, steady_rounds=4).hub == full.hub
-    capped = _synthesis(game, max_rounds=3)
-    assert capped.hub is None and capped.rounds == 3
+    assert _synthesis(game, symmetric=False, steady_rounds=1).rounds == 2  # round 1 gained, round 2 did not
+    assert _synthesis(game, symmetric=False, steady_rounds=3).hub == full.hub
+    capped = _synthesis(game, symmetric=False, max_rounds=2)
+    assert capped.hub is None and capped.rounds == 2
 
 
 def test_progress_reports_every_round(two_pursuers):
@@ -145,3 +151,31 @@ def test_guards_close_in_at_once():
     assert all(nd.rank == 0 for nd in syn.nodes)
     hub, roots = _hub_roots(syn, syn.hub)
     assert check_strategy(game, export_strategy(syn, roots, hub, Caps(0.05))).ok
+
+
+@pytest.mark.parametrize("n, m, k", [(5, 1, 0.82), (6, 2, 0.36), (5, 2, 0.3095), (7, 3, 0.3), (7, 3, 0.2)])
+def test_rotation_symmetric_search_agrees_with_the_full_one(n, m, k):
+    """Searching anchor 0 alone and rotating its nodes to the other anchors gives the same
+    verdict as searching every anchor, every anchor gets the images of anchor 0's nodes, and the
+    hub strategy passes the checker. (Same verdict on all 225 cases of n = 5..8, m = 1..3,
+    k = 0.15..0.87 in steps of 0.03, measured once; these are a few of them.)"""
+    game = kpdyn.Game(kpdyn.regular_polygon(n), m, k)
+    full, syn = _synthesis(game, symmetric=False), _synthesis(game)
+    assert syn.symmetric and not full.symmetric
+    assert (syn.hub is None) == (full.hub is None)
+    per_anchor = np.bincount([node.anchor for node in syn.nodes], minlength=n)
+    assert len(set(per_anchor.tolist())) == 1
+    assert all(syn.reached[s].sum() == syn.reached[0].sum() for s in range(n))
+    if syn.hub is not None:
+        hub, roots = _hub_roots(syn, syn.hub)
+        assert sorted(syn.nodes[i].anchor for i, _ in roots) == list(range(n))
+        report = check_strategy(game, export_strategy(syn, roots, hub, Caps(game.pursuer_speed)))
+        assert report.ok, report.violations[:3]
+
+
+def test_symmetric_search_needs_rotations_and_the_kinematic_model():
+    rng = np.random.default_rng(5)
+    irregular = kpdyn.Game(kpdyn.Layout(rng.uniform(size=(5, 2))), 2, 0.4)
+    assert not _synthesis(irregular).symmetric
+    game = kpdyn.Game(PENTAGON, 1, 0.82)
+    assert not _synthesis(game, model=KinematicModel(game)).symmetric  # a model of the caller's
