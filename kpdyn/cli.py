@@ -15,6 +15,9 @@ from .kinematic.solve import METHODS
 
 __all__ = ["main"]
 
+_FULL_SYNTHESIS = ("kinematic game: search every anchor even on a rotation-symmetric layout (slower; another "
+                   "search path, so it can win at speeds where the default does not, and the reverse)")
+
 
 class _Parser(argparse.ArgumentParser):
     def error(self, message):  # one line, exit code 2, no usage dump
@@ -62,6 +65,7 @@ def _parser() -> argparse.ArgumentParser:
     s = sub.add_parser("solve", parents=[common, accel, evader], help="verdict at one pursuer speed")
     s.add_argument("--speed", type=float, required=True, help="absolute pursuer speed v_p (k = v_p / v_e)")
     s.add_argument("--save", metavar="FILE", default=None, help="write the solution to a certificate file (JSON)")
+    s.add_argument("--full-synthesis", action="store_true", help=_FULL_SYNTHESIS)
     h = sub.add_parser("check", help="re-verify a certificate file written by 'kpdyn solve --save'; exit 0 when "
                        "it verifies, 1 when it fails, 2 on bad input")
     h.add_argument("file", help="the certificate file")
@@ -71,6 +75,7 @@ def _parser() -> argparse.ArgumentParser:
                    help="probes below the bisected bracket, for wins a failed probe hid (default 4; 0: none)")
     c.add_argument("--workers", type=int, default=1,
                    help="pursuer probes decided at once, one process each (default 1)")
+    c.add_argument("--full-synthesis", action="store_true", help=_FULL_SYNTHESIS)
     v = sub.add_parser("verify", parents=[common], help="solve the kinematic game, then verify its strategy "
                        "under an acceleration bound")
     v.add_argument("--speed", type=float, required=True, help="absolute pursuer speed v_p (k = v_p / v_e)")
@@ -241,7 +246,7 @@ _FLAGS = {"layout": "--layout", "pursuers": "--pursuers", "pursuer_speed": "--sp
           "max_jerk": "--max-jerk", "tol": "--tol", "scan": "--scan", "h": "--cell-size", "creep": "--creep",
           "position_error": "--position-error", "reaction_delay": "--reaction-delay", "dynamic_cells": "--dynamic-cells",
           "width": "--width", "rows": "--rows", "max_rows": "--max-rows", "budget": "--budget", "k_max": "--k-max",
-          "workers": "--workers"}
+          "workers": "--workers", "symmetric": "--full-synthesis"}
 
 
 def _cell_pair(text: str) -> tuple[float, float]:
@@ -259,6 +264,11 @@ def _dynamic_options(args) -> dict:
     """The dynamic-only flags that were given (the API refuses them without --max-acceleration)."""
     names = ("creep", "position_error", "reaction_delay", "dynamic_cells")
     return {name: getattr(args, name) for name in names if getattr(args, name, None) is not None}
+
+
+def _kinematic_options(args) -> dict:
+    """The kinematic-only flags that were given (the API refuses them with --max-acceleration)."""
+    return {"symmetric": False} if getattr(args, "full_synthesis", False) else {}
 
 
 def _message(command: str, exc: Exception) -> str:
@@ -285,7 +295,7 @@ def main(argv=None) -> int:
 
             game = Game(layout, args.pursuers, args.speed, args.evader_speed, args.capture_radius, not args.no_wait)
             sol = solve(game, limits=limits, method=args.method, evader=args.evader, h=args.cell_size, progress=True,
-                        **_dynamic_options(args))
+                        **_dynamic_options(args), **_kinematic_options(args))
             print(sol.summary())
             if args.save is not None:
                 from .persistence import save
@@ -327,7 +337,7 @@ def main(argv=None) -> int:
         from .verdicts import critical_speed
 
         b = critical_speed(layout, args.pursuers, limits=limits, progress=True, scan=args.scan,
-                           workers=args.workers, **options, **_dynamic_options(args))
+                           workers=args.workers, **options, **_dynamic_options(args), **_kinematic_options(args))
         print(f"critical speed ratio k* in [{b.low:.6f}, {b.high:.6f}]")
         print(b.message)
         print(f"time: {time.perf_counter() - start:.2f} s, {len(b.probes)} solves")

@@ -49,6 +49,13 @@ def count(name: str, value, minimum: int) -> int:
     return int(value)
 
 
+def flag(name: str, value) -> bool:
+    """`value` as a bool; a clear error for anything but True or False."""
+    if not isinstance(value, (bool, np.bool_)):
+        raise InvalidInputError(f"{name} must be True or False, got {value!r}")
+    return bool(value)
+
+
 def pursuer_points(name: str, value, m: int) -> np.ndarray:
     """`value` as a finite `(m, 2)` float array, one row per pursuer."""
     if type(value) is np.ndarray and value.dtype == np.float64 and value.shape == (m, 2):

@@ -23,9 +23,20 @@ def _dynamic_only(limits, **options):
     return given
 
 
+def _kinematic_only(limits, **options):
+    """The kinematic-only options that were given; refused with `limits`."""
+    given = {name: value for name, value in options.items() if value is not _UNSET}
+    if limits is not None and given:
+        name, value = next(iter(given.items()))
+        raise InvalidInputError(f"{name} applies to the kinematic game only; it was given with limits "
+                                f"({name}={value!r})")
+    return given
+
+
 def solve(game: Game, *, limits=None, method: str = "general", tol: float = MARGIN_TOL, max_rounds: int = MAX_ROUNDS,
           evader: str = "auto", h: float | None = None, progress=None, cruise_ladder=_UNSET, creep=_UNSET,
-          position_error=_UNSET, reaction_delay=_UNSET, dynamic_cells=_UNSET, keep_partial: bool = True):
+          position_error=_UNSET, reaction_delay=_UNSET, dynamic_cells=_UNSET, keep_partial: bool = True,
+          symmetric=_UNSET):
     """Certified verdict for `game`, a `kpdyn.Solution`; with `limits` (a `kpdyn.Limits`) for
     acceleration-bounded pursuers (`kpdyn.dynamic.solve`), else the kinematic game
     (`kpdyn.kinematic.solve`, which documents every option).
@@ -42,19 +53,21 @@ def solve(game: Game, *, limits=None, method: str = "general", tol: float = MARG
     the position (distance) and velocity (distance / time) cell sides of the position-velocity
     evader grid (default `kpdyn.dynamic.evader.default_cells`); a ring certificate
     (`kpdyn.dynamic.ring`) is tried before the grid. `keep_partial=False`: an undecided solution
-    without a hub carries no partial strategy (none is exported or checked).
+    without a hub carries no partial strategy (none is exported or checked). `symmetric` (kinematic
+    game only, default True): on a rotation-symmetric layout, synthesise at one anchor and rotate.
 
     Refused up front (`InvalidInputError`): more than `n(n-1)` pursuers for `n` anchors, and a
     pursuer-strategy search beyond `n = 64` anchors (`n = 32` with two or more pursuers).
     """
     ladder = _dynamic_only(limits, cruise_ladder=cruise_ladder, creep=creep, position_error=position_error,
                            reaction_delay=reaction_delay, dynamic_cells=dynamic_cells)
+    kinematic_only = _kinematic_only(limits, symmetric=symmetric)
     options = dict(method=method, tol=tol, max_rounds=max_rounds, evader=evader, h=h, progress=progress,
                    keep_partial=keep_partial)
     if limits is None:
         from .kinematic.solve import solve as kinematic
 
-        return kinematic(game, **options)
+        return kinematic(game, **options, **kinematic_only)
     from .dynamic.solve import solve as dynamic
 
     return dynamic(game, limits, **options, **ladder)
@@ -64,7 +77,8 @@ def critical_speed(layout: Layout, pursuers: int, *, limits=None, tol: float = 1
                    capture_radius: float = 0.0, method: str = "general", k_max: float = 2.0, scan: int = 4,
                    progress=None, evader: str = "auto", h: float | None = None, max_rounds: int = MAX_ROUNDS,
                    cruise_ladder=_UNSET, solver=None, evader_waits: bool = True, creep=_UNSET,
-                   position_error=_UNSET, reaction_delay=_UNSET, dynamic_cells=_UNSET, workers: int = 1):
+                   position_error=_UNSET, reaction_delay=_UNSET, dynamic_cells=_UNSET, workers: int = 1,
+                   symmetric=_UNSET):
     """Certified bracket `kpdyn.SpeedBracket` of the critical speed ratio k* of `layout` with
     `pursuers` pursuers; with `limits` for the dynamic game (`kpdyn.dynamic.critical_speed`), else
     the kinematic one (`kpdyn.kinematic.critical_speed`, which documents the search).
@@ -77,8 +91,10 @@ def critical_speed(layout: Layout, pursuers: int, *, limits=None, tol: float = 1
     `solver` (kinematic game only): another decider of each probe, `solver(game, method=...,
     evader="none", max_rounds=...)` returning an object with an `outcome`; `evader_waits=False`:
     the evader must pass at once on every arrival (see `kpdyn.Game`); `workers`: pursuer probes
-    decided at once, each in its own process (see `kpdyn.kinematic.critical_speed`).
+    decided at once, each in its own process (see `kpdyn.kinematic.critical_speed`); `symmetric`
+    (kinematic game only): as in `solve`.
     """
+    kinematic_only = _kinematic_only(limits, symmetric=symmetric)
     ladder = _dynamic_only(limits, cruise_ladder=cruise_ladder, creep=creep, position_error=position_error,
                            reaction_delay=reaction_delay, dynamic_cells=dynamic_cells)
     if solver is not None:
@@ -92,7 +108,7 @@ def critical_speed(layout: Layout, pursuers: int, *, limits=None, tol: float = 1
     if limits is None:
         from .kinematic.critical import critical_speed as kinematic
 
-        return kinematic(layout, pursuers, **options, **ladder)
+        return kinematic(layout, pursuers, **options, **ladder, **kinematic_only)
     from .dynamic.solve import critical_speed as dynamic
 
     return dynamic(layout, pursuers, limits, **options, **ladder)

@@ -16,6 +16,13 @@ def test_solve_prints_verdict(capsys):
     assert "verdict: pursuers" in out and "time:" in out
 
 
+def test_full_synthesis_searches_every_anchor(capsys):
+    args = ["solve", "--layout", "regular:5", "--pursuers", "2", "--speed", "0.32"]
+    assert main(args) == 0 and main([*args, "--full-synthesis"]) == 0
+    default, full = capsys.readouterr().out.split("verdict:")[1:]
+    assert "pursuers" in default and "pursuers" in full
+
+
 def test_critical_speed_prints_bracket(capsys):
     assert main(["critical-speed", "--layout", "regular:3", "--pursuers", "1", "--tol", "0.01"]) == 0
     out = capsys.readouterr().out
@@ -31,6 +38,8 @@ def test_critical_speed_prints_bracket(capsys):
      "--capture-radius"),
     (["solve", "--layout", "/nonexistent.txt", "--pursuers", "1", "--speed", "1"], "cannot read"),
     (["solve", "--layout", "regular:4", "--pursuers", "x", "--speed", "1"], "invalid int"),
+    (["solve", "--layout", "regular:5", "--pursuers", "2", "--speed", "0.4", "--max-acceleration", "50",
+      "--full-synthesis"], "--full-synthesis applies to the kinematic game only"),
 ])
 def test_bad_input_exits_2_with_one_line(args, needle):
     res = run(*args)

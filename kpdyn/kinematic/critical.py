@@ -13,7 +13,7 @@ from ..errors import InvalidInputError
 from ..game import Game
 from ..layout import Layout
 from ..progress import StderrProgress, reporter
-from ..validation import count, fraction, positive, pursuer_count, searchable
+from ..validation import count, flag, fraction, positive, pursuer_count, searchable
 from .evader_verdict import check_evader_method, evader_low
 from .solve import METHODS, Solution, solve
 from .synthesis import MAX_ROUNDS
@@ -59,6 +59,8 @@ def check_bracket_options(layout, pursuers, options) -> tuple[float, float]:
     if options["method"] not in METHODS:
         raise InvalidInputError(f"method must be one of {METHODS}, got {options['method']!r}")
     check_evader_method(options["evader"])
+    if "symmetric" in options:
+        flag("symmetric", options["symmetric"])
     if options.get("h") is not None:
         positive("h", options["h"])
     reporter(options.get("progress"))

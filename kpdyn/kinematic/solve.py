@@ -11,7 +11,7 @@ from ..game import Game
 from ..numerics import MARGIN_TOL
 from ..outcome import Outcome
 from ..progress import reporter, sweeps
-from ..validation import count, fraction, positive, pursuer_count, require_game, searchable
+from ..validation import count, flag, fraction, positive, pursuer_count, require_game, searchable
 from .catalog import centre, formation_catalog
 from .checker import CheckReport, check_strategy
 from .evader import EvaderCertificate
@@ -143,7 +143,8 @@ def _hub_roots(syn, hub_index):
 
 
 def solve(game: Game, *, method: str = "general", tol: float = MARGIN_TOL, max_rounds: int = MAX_ROUNDS,
-          evader: str = "auto", h: float | None = None, progress=None, keep_partial: bool = True) -> Solution:
+          evader: str = "auto", h: float | None = None, progress=None, keep_partial: bool = True,
+          symmetric: bool = True) -> Solution:
     """Decide `game`: evader certificate first, else synthesise and check a pursuer strategy.
 
     `method="general"` grows the strategy from every single-anchor, cut and leaving-set formation
@@ -169,6 +170,12 @@ def solve(game: Game, *, method: str = "general", tol: float = MARGIN_TOL, max_r
     nodes, checked (a *partial* strategy); `keep_partial=False` skips exporting and checking it
     (the verdict is the same; `critical_speed`'s probes need only the verdict).
 
+    `symmetric` (default True): on a layout whose rotations carry anchor 0 to every anchor (a
+    regular polygon), the synthesis searches anchor 0 alone and rotates its nodes to the others
+    (`synthesis.synthesise`), n times fewer line searches; False searches every anchor (the search
+    of kpdyn before December 22; slower, and a different search path, so at some speeds the one
+    wins where the other does not). `solution.stats["symmetric synthesis"]` says which ran.
+
     Limits, refused up front with the reason (`InvalidInputError`): at most `n(n-1)` pursuers for
     `n` anchors (a formation uses at most one pursuer per lane; with `m >= n - 1` the pursuers win
     for every `k > 0`, the paper's theorem 2); and, when no angular evader certificate settles the
@@ -177,20 +184,22 @@ def solve(game: Game, *, method: str = "general", tol: float = MARGIN_TOL, max_r
     """
     require_game(game)
     return solve_with(game, method=method, tol=tol, max_rounds=max_rounds, evader=evader, h=h, progress=progress,
-                      keep_partial=keep_partial)
+                      keep_partial=keep_partial, symmetric=symmetric)
 
 
 def solve_with(game: Game, *, method: str, tol: float, max_rounds: int, lanes=None, model=None,
                checker=check_strategy, limits=None, evader: str = "auto", h=None, progress=None,
-               keep_partial: bool = True) -> Solution:
+               keep_partial: bool = True, symmetric: bool = True) -> Solution:
     """The pipeline of `solve` with another motion model (the dynamic layer uses it).
 
     `lanes`: the convex regions formations are built in (default the game's); `model`: the
     synthesis model (default kinematic); `checker(game, strategy) -> CheckReport` certifies the
-    result; `limits` is recorded on the solution. The evader certificates are kinematic: they
-    hold for every motion model that is no stronger than the kinematic pursuers.
+    result; `limits` is recorded on the solution; `symmetric` as in `solve` (kinematic model only).
+    The evader certificates are kinematic: they hold for every motion model that is no stronger
+    than the kinematic pursuers.
     """
     tol, max_rounds = check_options(game, method=method, tol=tol, max_rounds=max_rounds, evader=evader, h=h)
+    symmetric = flag("symmetric", symmetric)
     report = reporter(progress)
     timings = _Timings(report)
     with timings("evader certificate"):
@@ -198,7 +207,8 @@ def solve_with(game: Game, *, method: str, tol: float, max_rounds: int, lanes=No
     if cert is not None:
         return Solution(game, Outcome.EVADER, method, None, cert, None, cert.reason, dict(timings), limits=limits)
     searchable(game.layout.n, game.pursuers)
-    sol = _pursuer_side(game, method, tol, max_rounds, lanes, model, checker, limits, timings, keep_partial)
+    sol = _pursuer_side(game, method, tol, max_rounds, lanes, model, checker, limits, timings, keep_partial,
+                        symmetric)
     if sol.outcome == Outcome.PURSUERS:
         return sol
     with timings("grid certificate"):
@@ -257,7 +267,8 @@ class _Phase:
         return False
 
 
-def _pursuer_side(game, method, tol, max_rounds, lanes, model, checker, limits, timings, keep_partial) -> Solution:
+def _pursuer_side(game, method, tol, max_rounds, lanes, model, checker, limits, timings, keep_partial,
+                  symmetric=True) -> Solution:
     """Synthesise and check a pursuer strategy (no evader certificate); without a hub, the partial
     strategy only if `keep_partial`."""
     with timings("formations"):
@@ -279,6 +290,7 @@ def _pursuer_side(game, method, tol, max_rounds, lanes, model, checker, limits, 
 
     with timings("synthesis"):
         syn = synthesise(game, targets, labels, tol=tol, max_rounds=max_rounds, assignment=assignment, model=model,
+                         symmetric=symmetric,
                          progress=round_done if timings.progress is not None else None)
     stats = {"formations": len(catalog), "rounds": syn.rounds, "synthesis nodes": len(syn.nodes),
              "line searches": syn.line_searches, "group solves": cache.solves, "symmetric synthesis": syn.symmetric}

@@ -11,6 +11,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.sparse import csr_matrix
+from scipy.sparse.csgraph import maximum_bipartite_matching
 from scipy.spatial import cKDTree
 
 from ..layout import Layout
@@ -84,20 +86,21 @@ def layout_symmetries(layout: Layout, *, tol: float = SYMMETRY_TOL) -> list[Symm
                 continue
             if np.array_equal(perm, np.arange(len(perm))):
                 continue  # the identity
-            found.append(Symmetry(tuple(int(i) for i in perm), q, centre, p, eps))
+            found.append(Symmetry(tuple(int(i) for i in perm), q, centre))
     return found
 
 
 def anchor_rotations(layout: Layout, *, tol: float = SYMMETRY_TOL) -> list[Symmetry] | None:
     """Rotations `g[s]` with `g[s]` mapping anchor 0 to anchor `s`, closed under composition
     (`g[s] g[u] = g[g[s].perm[u]]`), or None if the layout has no such group (a regular polygon
-    has one: its n rotations). `g[0]` is the identity."""
+    has one: its n rotations). `g[0]` is the identity. Their images of points within `tol` of
+    the diameter from an anchor are that anchor exactly (`Symmetry.snap`)."""
     n = layout.n
     centre = layout.anchors.mean(axis=0)
     found = {0: Symmetry(tuple(range(n)), np.eye(2), centre, layout.anchors, tol * layout.scale)}
     for g in layout_symmetries(layout, tol=tol):
         if np.linalg.det(g.matrix) > 0:
-            found.setdefault(g.perm[0], g)
+            found.setdefault(g.perm[0], Symmetry(g.perm, g.matrix, centre, layout.anchors, tol * layout.scale))
     if n < 2 or len(found) != n:
         return None
     rotations = [found[s] for s in range(n)]
@@ -143,16 +146,24 @@ def configuration_images(rotations: list[Symmetry], configurations: np.ndarray, 
     tree = cKDTree(x.mean(axis=1))
     image, rows = np.zeros((len(rotations), W), dtype=int), np.zeros((len(rotations), W, m), dtype=int)
     for s, g in enumerate(rotations):
-        moved, used = g.apply(x), set()
+        moved = g.apply(x)
+        pairs, found = [], {}
         for w, candidates in enumerate(tree.query_ball_point(moved.mean(axis=1), eps)):
-            for c in sorted(candidates):  # equal configurations in the list: each image used once
-                match = None if c in used else _rows_onto(moved[w], x[c], eps)
+            for c in candidates:
+                match = _rows_onto(moved[w], x[c], eps)
                 if match is not None:
-                    image[s, w], rows[s, w] = c, match
-                    used.add(c)
-                    break
-            else:
-                return None
+                    pairs.append((w, c))
+                    found[w, c] = match
+        if not pairs:
+            return None
+        # near-equal configurations in the list: each image used once, by a maximum matching
+        w_of, c_of = np.array(pairs).T
+        graph = csr_matrix((np.ones(len(pairs)), (w_of, c_of)), shape=(W, W))
+        onto = maximum_bipartite_matching(graph, perm_type="column")
+        if (onto < 0).any():
+            return None
+        image[s] = onto
+        rows[s] = [found[w, int(c)] for w, c in enumerate(onto)]
     return image, rows
 
 

@@ -138,3 +138,14 @@ def test_dynamic_solve_checks_only_the_partial_strategy_it_reports():
     assert any(p.startswith("cruise 0.9") for p in sol.timings)
     bare = kpdyn.solve(game, limits=Limits(5.0), evader="none", keep_partial=False)
     assert bare.outcome == "undecided" and bare.strategy is None and "check" not in bare.timings
+
+
+def test_symmetric_option_is_a_flag_and_kinematic_only():
+    game = kpdyn.Game(kpdyn.regular_polygon(5), 2, 0.32)
+    assert kpdyn.solve(game).stats["symmetric synthesis"]
+    full = kpdyn.solve(game, symmetric=False)
+    assert full.outcome == "pursuers" and not full.stats["symmetric synthesis"]
+    with pytest.raises(kpdyn.InvalidInputError, match="symmetric must be True or False"):
+        kpdyn.solve(game, symmetric="no")
+    with pytest.raises(kpdyn.InvalidInputError, match="kinematic game only"):
+        kpdyn.solve(game, limits=kpdyn.Limits(50.0), symmetric=False)

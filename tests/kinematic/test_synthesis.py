@@ -118,20 +118,21 @@ def test_no_rounds_means_close_ins_only(one_pursuer):
 
 
 def test_rounds_past_the_steady_ones_run_only_while_they_gain():
-    """(7, 3) at k = 0.44: round 1 gains (a target is reached at more anchors), round 2 does not,
-    and the hub comes in round 3. Past `steady_rounds`, a round runs only after a round that
-    gained, so with 2 steady rounds the search stops after round 2, with 3 it finds the hub, and
-    `max_rounds` stays a hard bound. Searched at every anchor: the rotation-symmetric search
-    (below) takes other rounds."""
-    game = kpdyn.Game(kpdyn.regular_polygon(7), 3, 0.44)
+    """(6, 3) at k = 0.3, searched at every anchor: the most anchors any target is reached at goes
+    2, 5, 5, 5 and the hub comes in round 4. Past `steady_rounds`, a round runs only after a round
+    that gained, so with 2 steady rounds the search stops after round 2 (no gain), with 4 it finds
+    the hub, and `max_rounds` stays a hard bound. (The rotation-symmetric search, below, takes
+    another path: it finds this hub in round 1.)"""
+    game = kpdyn.Game(kpdyn.regular_polygon(6), 3, 0.3)
     full = _synthesis(game, symmetric=False)
-    assert full.hub is not None and full.rounds == 3
+    assert full.hub is not None and full.rounds == 4
     stalled = _synthesis(game, symmetric=False, steady_rounds=2)
     assert stalled.hub is None and stalled.rounds == 2
-    assert _synthesis(game, symmetric=False, steady_rounds=1).rounds == 2  # round 1 gained, round 2 did not
-    assert _synthesis(game, symmetric=False, steady_rounds=3).hub == full.hub
-    capped = _synthesis(game, symmetric=False, max_rounds=2)
-    assert capped.hub is None and capped.rounds == 2
+    # round 1 gained (2 -> 5 anchors), round 2 did not
+    assert _synthesis(game, symmetric=False, steady_rounds=1).rounds == 2
+    assert _synthesis(game, symmetric=False, steady_rounds=4).hub == full.hub
+    capped = _synthesis(game, symmetric=False, max_rounds=3)
+    assert capped.hub is None and capped.rounds == 3
 
 
 def test_progress_reports_every_round(two_pursuers):
