@@ -41,7 +41,9 @@ def node_at(strategy, anchor, positions):
 
 def figure1(out: Path, figure):
     game = kpdyn.Game(kpdyn.regular_polygon(5), pursuers=2, pursuer_speed=0.32)
-    st = kpdyn.solve(game).strategy
+    # the every-anchor search: its hub strategy is the paper's (at anchor 0 the hub repositions
+    # before closing in); the rotation-symmetric one finds a hub that closes in at anchor 0 at once
+    st = kpdyn.solve(game, symmetric=False).strategy
     hub = np.asarray(st.hub)
     cut = formation_for_lanes(game, cut_lanes(game, {2, 3}))  # its groups say who blocks what
     same = cut is not None and np.allclose(np.sort(cut.positions, axis=0), np.sort(hub, axis=0), atol=1e-9)

@@ -108,11 +108,11 @@ NOT_RUN = {  # times on 2 shared cores
         "plays the certificates of the pentagon's trace above; the example itself runs on a sweep's",
     "python examples/01_reproduce_brackets.py --cases 11:5": "one process: 13-16 probes of 0.5-2 minutes each, not timed as a whole (README)",
     "kpdyn critical-speed --layout regular:11 --pursuers 5 --tol 1e-3 --workers 2":
-        "8 minutes on both cores (README)",
+        "2 minutes on both cores (README); 8 with --full-synthesis",
     "kpdyn critical-speed --layout regular:12 --pursuers 6 --tol 1e-3 --workers 2":
-        "19 minutes on both cores (README)",
+        "11 minutes on both cores (README)",
     "kpdyn critical-speed --layout regular:13 --pursuers 6 --tol 1e-3 --workers 2":
-        "46 minutes on both cores (README)",
+        "4-5 minutes on both cores (README)",
     "kpdyn sweep examples/study_pentagon_hexagon.toml": "1080 cells: hours on 2 cores (README, Studies)",
     "kpdyn sweep STUDY.toml --scheduler tcp://host:8786": "needs a running dask.distributed scheduler",
     "python examples/03_dynamic_speed_curve.py --out k_star.png":  # its --quick runs as the example test's

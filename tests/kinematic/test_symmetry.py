@@ -111,3 +111,18 @@ def test_closure_adds_the_missing_images_and_images_match_rows():
         for w in range(6):
             assert np.allclose(g.apply(closed[w]), closed[image[s, w]][rows[s, w]], atol=1e-12)
     assert list(image[3][:2]) == [1, 0] and list(rows[3, 0]) == [1, 0]
+
+
+def test_near_equal_configurations_each_get_their_own_image():
+    """Two configurations 1e-13 apart (a formation found twice, up to rounding) both match both
+    images; the maximum matching still gives every one of them an image of its own."""
+    layout = kpdyn.regular_polygon(5)
+    rotations = anchor_rotations(layout)
+    a = np.array([[0.1, 0.2], [-0.3, 0.05]])
+    orbit = np.array([g.apply(a) for g in rotations])
+    configurations = np.concatenate([orbit, orbit + 1e-13])[[0, 5, 1, 6, 2, 7, 3, 8, 4, 9]]
+    closed, added = rotation_closure(rotations, configurations, layout.scale)
+    assert added == [] and len(closed) == 10
+    image, rows = configuration_images(rotations, closed, layout.scale)
+    for s in range(5):
+        assert sorted(image[s]) == list(range(10))
