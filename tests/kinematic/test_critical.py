@@ -145,3 +145,13 @@ def test_workers_stop_probes_above_a_win_instead_of_waiting_for_them():
         again = prober.many([0.7, 0.86])  # fresh processes after the stop: both decided, in order
         assert [s.outcome for s in again] == ["undecided", "pursuers"]
     assert prober._pool is None
+
+
+def test_full_synthesis_reaches_every_probe():
+    """`symmetric=False` goes through `critical_speed` to every probe's solve (and is checked up front)."""
+    full = kpdyn.critical_speed(kpdyn.regular_polygon(5), 2, tol=0.01, symmetric=False)
+    assert full.high_solution is not None and not full.high_solution.stats["symmetric synthesis"]
+    fast = kpdyn.critical_speed(kpdyn.regular_polygon(5), 2, tol=0.01)
+    assert fast.high_solution.stats["symmetric synthesis"]
+    with pytest.raises(kpdyn.InvalidInputError, match="symmetric must be True or False"):
+        kpdyn.critical_speed(kpdyn.regular_polygon(5), 2, symmetric=1)
