@@ -119,15 +119,16 @@ def rotation_closure(rotations: list[Symmetry], configurations: np.ndarray, scal
     x = np.asarray(configurations, dtype=float)
     eps = tol * scale
     out, added = list(x), []
-    centroids = list(x.mean(axis=1))
+    centroids = np.empty((len(x) * len(rotations), 2))  # of `out`, filled up to len(out)
+    centroids[:len(x)] = x.mean(axis=1)
     for w in range(len(x)):
         for s, g in enumerate(rotations[1:], start=1):
             moved = g.apply(x[w])
             centroid = moved.mean(axis=0)
-            near = np.flatnonzero(np.hypot(*(np.array(centroids) - centroid).T) <= eps)
+            near = np.flatnonzero(np.hypot(*(centroids[:len(out)] - centroid).T) <= eps)
             if not any(_rows_onto(moved, out[c], eps) is not None for c in near):
+                centroids[len(out)] = centroid
                 out.append(moved)
-                centroids.append(centroid)
                 added.append((w, s))
     return np.array(out).reshape(-1, *x.shape[1:]), added
 
