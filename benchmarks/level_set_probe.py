@@ -81,9 +81,9 @@ class BlockingDistance:
     `A` meet only at the anchor (capture radius 0), the set is the anchor itself.
     """
 
-    def __init__(self, game: kpdyn.Game, s: int):
+    def __init__(self, game: kpdyn.Game, s: int, *, inner: bool = False, segments: int = 96):
         lanes = game.layout.lanes_from(s)
-        regions = [_ccw(region_polygon(game, lane, inner=False, segments=96)) for lane in lanes]
+        regions = [_ccw(region_polygon(game, lane, inner=inner, segments=segments)) for lane in lanes]
         n_lanes, m = len(lanes), game.pursuers
         polygons = {}
         for size in range(1, n_lanes + 1):
@@ -127,10 +127,22 @@ class BlockingDistance:
         return y
 
 
-def worst_slack(game: kpdyn.Game, level: float, samples: int, rng) -> np.ndarray:
-    """Per anchor, the least sampled slack of the best lane on the level set `phi_s = level`."""
+def _slack(game: kpdyn.Game, phi, lanes, s: int, x: np.ndarray, level: float) -> np.ndarray:
+    """Best lane's `min(free, phi_t - level - k |st|)` at configurations `x (N, m, 2)` at `s`."""
+    margin = margins(lanes, x).max(axis=1)  # (N, L): the best pursuer's margin per lane
+    best = np.full(len(x), -np.inf)
+    for i, lane in enumerate(game.layout.lanes):
+        if lane.source == s:
+            slack = np.minimum(-margin[:, i], phi[lane.target](x) - level - game.speed_ratio * lane.length)
+            best = np.maximum(best, slack)
+    return best
+
+
+def worst_slack(game: kpdyn.Game, level: float, samples: int, rng, **polygons) -> np.ndarray:
+    """Per anchor, the least sampled slack of the best lane on the level set `phi_s = level`;
+    `polygons`: `inner`, `segments` of `BlockingDistance`."""
     layout = game.layout
-    phi = [BlockingDistance(game, s) for s in range(layout.n)]
+    phi = [BlockingDistance(game, s, **polygons) for s in range(layout.n)]
     lanes = lane_set(game)
     low, high = layout.anchors.min(axis=0), layout.anchors.max(axis=0)
     worst = np.full(layout.n, np.inf)
@@ -145,14 +157,42 @@ def worst_slack(game: kpdyn.Game, level: float, samples: int, rng) -> np.ndarray
             lo, hi = np.where(below, mid, lo), np.where(below, hi, mid)
         x = y + hi[:, None, None] * d
         x = x[((x >= low) & (x <= high)).all(axis=(1, 2))]  # the pursuers may be taken inside the box
-        margin = margins(lanes, x).max(axis=1)  # (N, L): the best pursuer's margin per lane
-        best = np.full(len(x), -np.inf)
-        for i, lane in enumerate(layout.lanes):
-            if lane.source == s:
-                slack = np.minimum(-margin[:, i], phi[lane.target](x) - level - game.speed_ratio * lane.length)
-                best = np.maximum(best, slack)
-        worst[s] = best.min(initial=np.inf)
+        worst[s] = _slack(game, phi, lanes, s, x, level).min(initial=np.inf)
     return worst
+
+
+def refute(game: kpdyn.Game, level: float, s: int, depth: int, **polygons) -> str:
+    """Search boxes of configurations at `s`, halving every pursuer's square per step, for a
+    configuration that breaks the level condition.
+
+    Every function involved is 1-Lipschitz in the largest displacement, so with `rho` the half
+    diagonal of a square, a box centre `x` with `slack(x) + |phi_s(x) - level| < 0` proves a level-set
+    point with negative slack (refuted), and a box with `|phi_s - level| > rho` or `slack > rho` at
+    its centre cannot hold one. What is left after `depth` steps is open.
+    """
+    layout, m = game.layout, game.pursuers
+    phi = [BlockingDistance(game, t, **polygons) for t in range(layout.n)]
+    lanes = lane_set(game)
+    low, high = layout.anchors.min(axis=0), layout.anchors.max(axis=0)
+    half = 0.5 * (high - low).max()
+    x = np.broadcast_to(0.5 * (low + high), (1, m, 2)).copy()
+    corners = np.array([[-1.0, -1.0], [-1.0, 1.0], [1.0, -1.0], [1.0, 1.0]])
+    children = np.array(list(itertools.product(range(4), repeat=m)))  # (4^m, m)
+    for step in range(depth + 1):
+        rho = half * np.sqrt(2.0)
+        gap = np.abs(phi[s](x) - level)
+        x, gap = x[gap <= rho], gap[gap <= rho]
+        slack = _slack(game, phi, lanes, s, x, level)
+        if len(x) and (slack + gap).min() < 0:
+            i = int(np.argmin(slack + gap))
+            return f"refuted at step {step}: slack {slack[i]:+.4f} within {gap[i]:.4f} of the level"
+        x = x[slack <= rho]
+        if not len(x):
+            return f"no failure after step {step} (boxes of side {2 * half:.4f})"
+        if step < depth:
+            half /= 2
+            x = (x[:, None] + half * corners[children]).reshape(-1, m, 2)
+    return f"open after step {depth}: {len(x)} boxes of side {2 * half:.4f} left"
 
 
 def main():
@@ -162,17 +202,33 @@ def main():
     parser.add_argument("--pursuers", type=int, default=3)
     parser.add_argument("--speeds", default="0.21,0.2226,0.23", help="speed ratios k, comma-separated")
     parser.add_argument("--levels", default="0.002,0.02", help="levels a (distance units), comma-separated")
+    parser.add_argument("--capture-radius", type=float, default=0.0, help="r (distance units, default 0)")
     parser.add_argument("--samples", type=int, default=2000, help="samples per anchor (default 2000)")
+    parser.add_argument("--inner", action="store_true",
+                        help="regions by inscribed polygons (default: circumscribed, as the certificate would)")
+    parser.add_argument("--segments", type=int, default=96, help="polygon sides per circle (default 96)")
+    parser.add_argument("--refute", type=int, metavar="DEPTH",
+                        help="instead of sampling, search boxes at anchor 0 for a failure, DEPTH halvings deep")
     args = parser.parse_args()
     layout = random_layout(args.seed, anchors_of(args.seed)) if args.seed is not None else parse_layout(args.layout)
-    print(f"{layout.name}, m = {args.pursuers}, {args.samples} samples per anchor")
+    print(f"{layout.name}, m = {args.pursuers}, r = {args.capture_radius}, {args.samples} samples per anchor")
+    polygons = {"inner": args.inner, "segments": args.segments}
+    if args.refute is not None:
+        print("| k | a | anchor 0 | seconds |\n|---|---|---|---|")
+        for k in (float(v) for v in args.speeds.split(",")):
+            for level in (float(v) for v in args.levels.split(",")):
+                start = time.perf_counter()
+                game = kpdyn.Game(layout, args.pursuers, k, capture_radius=args.capture_radius)
+                found = refute(game, level, 0, args.refute, **polygons)
+                print(f"| {k} | {level} | {found} | {time.perf_counter() - start:.0f} |", flush=True)
+        return
     print("| k | a | least slack over anchors | anchor | failing anchors | seconds |")
     print("|---|---|---|---|---|---|")
     for k in (float(v) for v in args.speeds.split(",")):
         for level in (float(v) for v in args.levels.split(",")):
             start = time.perf_counter()
-            game = kpdyn.Game(layout, args.pursuers, k)
-            worst = worst_slack(game, level, args.samples, np.random.default_rng(0))
+            game = kpdyn.Game(layout, args.pursuers, k, capture_radius=args.capture_radius)
+            worst = worst_slack(game, level, args.samples, np.random.default_rng(0), **polygons)
             failing = f"{int((worst < 0).sum())} of {layout.n}"
             print(f"| {k} | {level} | {worst.min():+.4f} | {int(worst.argmin())} | {failing} "
                   f"| {time.perf_counter() - start:.0f} |", flush=True)
