@@ -14,9 +14,10 @@ and level, the least over sampled `x` on the level set at each anchor of the bes
 condition fails, so no such certificate exists; all entries positive says only that sampling
 found no failure.
 
-Blocking sets are built from outer polygons of the regions (`region_polygon(inner=False)`), so
-`phi` is a lower bound on the distance to blocking. Samples start at random blocking
-configurations and are pushed along random directions onto the level set by bisection.
+Blocking sets are `kpdyn.kinematic.blocking.BlockingSets`, from circumscribed polygons of the
+regions by default (so `phi` is a lower bound on the distance to blocking), inscribed with
+`--inner`. Samples start at random blocking configurations and are pushed along random directions
+onto the level set by bisection (`blocking.level_samples`).
 """
 
 import argparse
@@ -27,104 +28,9 @@ import numpy as np
 from bench_random_layouts import anchors_of, random_layout
 
 import kpdyn
+from kpdyn.kinematic.blocking import BlockingSets, level_samples
+from kpdyn.kinematic.regions import lane_set, margins
 from kpdyn.layout import parse_layout
-from kpdyn.kinematic.regions import lane_set, margins, region_polygon
-
-
-def _ccw(p: np.ndarray) -> np.ndarray:
-    twice_area = np.dot(p[:, 0], np.roll(p[:, 1], -1)) - np.dot(p[:, 1], np.roll(p[:, 0], -1))
-    return p if twice_area > 0 else p[::-1]
-
-
-def _clip(p: np.ndarray, q: np.ndarray) -> np.ndarray:
-    """Intersection of convex counter-clockwise polygons `p` and `q` (Sutherland-Hodgman)."""
-    out = p
-    for a, b in zip(q, np.roll(q, -1, axis=0)):
-        if not len(out):
-            break
-        side = (out - a) @ np.array([b[1] - a[1], a[0] - b[0]])  # <= 0 inside
-        new = []
-        for c, d, sc, sd in zip(out, np.roll(out, -1, axis=0), side, np.roll(side, -1)):
-            if sc <= 0:
-                new.append(c)
-            if sc * sd < 0:
-                new.append(c + sc / (sc - sd) * (d - c))
-        out = np.array(new).reshape(-1, 2)
-    return out
-
-
-def _area(p: np.ndarray) -> float:
-    if len(p) < 3:
-        return 0.0
-    return 0.5 * abs(np.dot(p[:, 0], np.roll(p[:, 1], -1)) - np.dot(p[:, 1], np.roll(p[:, 0], -1)))
-
-
-def _distance(x: np.ndarray, p: np.ndarray) -> np.ndarray:
-    """Distance of points `x (N, 2)` to the convex counter-clockwise polygon (or point) `p`."""
-    if len(p) > 1:
-        p = p[np.hypot(*(p - np.roll(p, -1, axis=0)).T) > 1e-12]
-    if len(p) == 1:
-        return np.hypot(*(x - p[0]).T)
-    e = np.roll(p, -1, axis=0) - p
-    w = x[:, None, :] - p[None]
-    inside = (w[..., 0] * e[:, 1] - w[..., 1] * e[:, 0] <= 0).all(axis=1)
-    t = np.clip((w * e).sum(-1) / (e * e).sum(-1), 0.0, 1.0)
-    edge = np.hypot(*(w - t[..., None] * e).transpose(2, 0, 1)).min(axis=1)
-    return np.where(inside, 0.0, edge)
-
-
-class BlockingDistance:
-    """`phi_s`: the blocking sets of anchor `s` as products of convex polygons, one per pursuer.
-
-    A pursuer blocking the lanes `A` stands in the intersection of their regions; a blocking
-    configuration is a partition of the lanes into `m` such sets (some empty). When the regions of
-    `A` meet only at the anchor (capture radius 0), the set is the anchor itself.
-    """
-
-    def __init__(self, game: kpdyn.Game, s: int, *, inner: bool = False, segments: int = 96):
-        lanes = game.layout.lanes_from(s)
-        regions = [_ccw(region_polygon(game, lane, inner=inner, segments=segments)) for lane in lanes]
-        n_lanes, m = len(lanes), game.pursuers
-        polygons = {}
-        for size in range(1, n_lanes + 1):
-            for group in itertools.combinations(range(n_lanes), size):
-                if size > 1 and any(tuple(g for g in group if g != i) not in polygons for i in group):
-                    continue
-                p = regions[group[0]]
-                for i in group[1:]:
-                    p = _clip(p, regions[i])
-                if _area(p) > 1e-10:
-                    polygons[group] = p
-        every = tuple(range(n_lanes))
-        polygons.setdefault(every, game.layout.anchors[s][None, :])
-        self.polygons = list(polygons.values())
-        index = {group: i for i, group in enumerate(polygons)}
-        covers = set()
-        for owner in itertools.product(range(m), repeat=n_lanes):
-            blocks = [tuple(i for i in range(n_lanes) if owner[i] == j) for j in range(m)]
-            if all(not b or b in index for b in blocks):
-                covers.add(tuple(index[b] if b else -1 for b in blocks))
-        for j in range(m):
-            covers.add(tuple(index[every] if i == j else -1 for i in range(m)))
-        self.covers = np.array(sorted(covers))  # (C, m): polygon per pursuer, -1 for none
-
-    def __call__(self, x: np.ndarray) -> np.ndarray:
-        """`phi_s` of configurations `x (N, m, 2)` (distance units)."""
-        n, m = x.shape[:2]
-        d = np.zeros((n, m, len(self.polygons) + 1))  # the last column: no set, distance 0
-        for i, p in enumerate(self.polygons):
-            d[:, :, i] = _distance(x.reshape(-1, 2), p).reshape(n, m)
-        return d[:, np.arange(m)[None, :], self.covers].max(axis=-1).min(axis=1)
-
-    def sample_blocking(self, rng, count: int, low, high) -> np.ndarray:
-        """Random blocking configurations `(count, m, 2)`; pursuers without a set anywhere in the box."""
-        covers = self.covers[rng.integers(len(self.covers), size=count)]
-        y = rng.uniform(low, high, (count, covers.shape[1], 2))
-        for i, p in enumerate(self.polygons):
-            q, j = np.nonzero(covers == i)
-            if len(q):
-                y[q, j] = rng.dirichlet(np.full(len(p), 0.3), size=len(q)) @ p
-        return y
 
 
 def _slack(game: kpdyn.Game, phi, lanes, s: int, x: np.ndarray, level: float) -> np.ndarray:
@@ -140,23 +46,14 @@ def _slack(game: kpdyn.Game, phi, lanes, s: int, x: np.ndarray, level: float) ->
 
 def worst_slack(game: kpdyn.Game, level: float, samples: int, rng, **polygons) -> np.ndarray:
     """Per anchor, the least sampled slack of the best lane on the level set `phi_s = level`;
-    `polygons`: `inner`, `segments` of `BlockingDistance`."""
+    `polygons`: `inner`, `segments` of `BlockingSets`."""
     layout = game.layout
-    phi = [BlockingDistance(game, s, **polygons) for s in range(layout.n)]
+    phi = [BlockingSets(game, s, **polygons) for s in range(layout.n)]
     lanes = lane_set(game)
     low, high = layout.anchors.min(axis=0), layout.anchors.max(axis=0)
     worst = np.full(layout.n, np.inf)
     for s in range(layout.n):
-        y = phi[s].sample_blocking(rng, samples, low, high)
-        d = rng.normal(size=y.shape)
-        d /= np.abs(d).max(axis=(1, 2), keepdims=True)
-        lo, hi = np.zeros(samples), np.full(samples, 2.0 * layout.scale)
-        for _ in range(30):
-            mid = 0.5 * (lo + hi)
-            below = phi[s](y + mid[:, None, None] * d) < level
-            lo, hi = np.where(below, mid, lo), np.where(below, hi, mid)
-        x = y + hi[:, None, None] * d
-        x = x[((x >= low) & (x <= high)).all(axis=(1, 2))]  # the pursuers may be taken inside the box
+        x = level_samples(phi[s], level, samples, rng, low, high)
         worst[s] = _slack(game, phi, lanes, s, x, level).min(initial=np.inf)
     return worst
 
@@ -171,7 +68,7 @@ def refute(game: kpdyn.Game, level: float, s: int, depth: int, **polygons) -> st
     its centre cannot hold one. What is left after `depth` steps is open.
     """
     layout, m = game.layout, game.pursuers
-    phi = [BlockingDistance(game, t, **polygons) for t in range(layout.n)]
+    phi = [BlockingSets(game, t, **polygons) for t in range(layout.n)]
     lanes = lane_set(game)
     low, high = layout.anchors.min(axis=0), layout.anchors.max(axis=0)
     half = 0.5 * (high - low).max()

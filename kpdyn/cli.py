@@ -17,6 +17,8 @@ __all__ = ["main"]
 
 _FULL_SYNTHESIS = ("kinematic game: search every anchor even on a rotation-symmetric layout (slower; another "
                    "search path, so it can win at speeds where the default does not, and the reverse)")
+_PROJECTED = ("kinematic game, two or more pursuers: where no hub is found, synthesise again with extra targets "
+              "projected onto the blocking sets (a second synthesis on every undecided probe)")
 
 
 class _Parser(argparse.ArgumentParser):
@@ -66,6 +68,7 @@ def _parser() -> argparse.ArgumentParser:
     s.add_argument("--speed", type=float, required=True, help="absolute pursuer speed v_p (k = v_p / v_e)")
     s.add_argument("--save", metavar="FILE", default=None, help="write the solution to a certificate file (JSON)")
     s.add_argument("--full-synthesis", action="store_true", help=_FULL_SYNTHESIS)
+    s.add_argument("--projected-targets", action="store_true", help=_PROJECTED)
     h = sub.add_parser("check", help="re-verify a certificate file written by 'kpdyn solve --save'; exit 0 when "
                        "it verifies, 1 when it fails, 2 on bad input")
     h.add_argument("file", help="the certificate file")
@@ -76,6 +79,7 @@ def _parser() -> argparse.ArgumentParser:
     c.add_argument("--workers", type=int, default=1,
                    help="pursuer probes decided at once, one process each (default 1)")
     c.add_argument("--full-synthesis", action="store_true", help=_FULL_SYNTHESIS)
+    c.add_argument("--projected-targets", action="store_true", help=_PROJECTED)
     v = sub.add_parser("verify", parents=[common], help="solve the kinematic game, then verify its strategy "
                        "under an acceleration bound")
     v.add_argument("--speed", type=float, required=True, help="absolute pursuer speed v_p (k = v_p / v_e)")
@@ -246,7 +250,7 @@ _FLAGS = {"layout": "--layout", "pursuers": "--pursuers", "pursuer_speed": "--sp
           "max_jerk": "--max-jerk", "tol": "--tol", "scan": "--scan", "h": "--cell-size", "creep": "--creep",
           "position_error": "--position-error", "reaction_delay": "--reaction-delay", "dynamic_cells": "--dynamic-cells",
           "width": "--width", "rows": "--rows", "max_rows": "--max-rows", "budget": "--budget", "k_max": "--k-max",
-          "workers": "--workers", "symmetric": "--full-synthesis"}
+          "workers": "--workers", "symmetric": "--full-synthesis", "projected": "--projected-targets"}
 
 
 def _cell_pair(text: str) -> tuple[float, float]:
@@ -268,7 +272,10 @@ def _dynamic_options(args) -> dict:
 
 def _kinematic_options(args) -> dict:
     """The kinematic-only flags that were given (the API refuses them with --max-acceleration)."""
-    return {"symmetric": False} if getattr(args, "full_synthesis", False) else {}
+    options = {"symmetric": False} if getattr(args, "full_synthesis", False) else {}
+    if getattr(args, "projected_targets", False):
+        options["projected"] = True
+    return options
 
 
 def _message(command: str, exc: Exception) -> str:

@@ -36,7 +36,7 @@ def _kinematic_only(limits, **options):
 def solve(game: Game, *, limits=None, method: str = "general", tol: float = MARGIN_TOL, max_rounds: int = MAX_ROUNDS,
           evader: str = "auto", h: float | None = None, progress=None, cruise_ladder=_UNSET, creep=_UNSET,
           position_error=_UNSET, reaction_delay=_UNSET, dynamic_cells=_UNSET, keep_partial: bool = True,
-          symmetric=_UNSET):
+          symmetric=_UNSET, projected=_UNSET):
     """Certified verdict for `game`, a `kpdyn.Solution`; with `limits` (a `kpdyn.Limits`) for
     acceleration-bounded pursuers (`kpdyn.dynamic.solve`), else the kinematic game
     (`kpdyn.kinematic.solve`, which documents every option).
@@ -55,13 +55,15 @@ def solve(game: Game, *, limits=None, method: str = "general", tol: float = MARG
     (`kpdyn.dynamic.ring`) is tried before the grid. `keep_partial=False`: an undecided solution
     without a hub carries no partial strategy (none is exported or checked). `symmetric` (kinematic
     game only, default True): on a rotation-symmetric layout, synthesise at one anchor and rotate.
+    `projected` (kinematic game only, default False): where no hub is found, synthesise again with
+    targets projected onto the blocking sets (`kpdyn.kinematic.projected`).
 
     Refused up front (`InvalidInputError`): more than `n(n-1)` pursuers for `n` anchors, and a
     pursuer-strategy search beyond `n = 64` anchors (`n = 32` with two or more pursuers).
     """
     ladder = _dynamic_only(limits, cruise_ladder=cruise_ladder, creep=creep, position_error=position_error,
                            reaction_delay=reaction_delay, dynamic_cells=dynamic_cells)
-    kinematic_only = _kinematic_only(limits, symmetric=symmetric)
+    kinematic_only = _kinematic_only(limits, symmetric=symmetric, projected=projected)
     options = dict(method=method, tol=tol, max_rounds=max_rounds, evader=evader, h=h, progress=progress,
                    keep_partial=keep_partial)
     if limits is None:
@@ -78,7 +80,7 @@ def critical_speed(layout: Layout, pursuers: int, *, limits=None, tol: float = 1
                    progress=None, evader: str = "auto", h: float | None = None, max_rounds: int = MAX_ROUNDS,
                    cruise_ladder=_UNSET, solver=None, evader_waits: bool = True, creep=_UNSET,
                    position_error=_UNSET, reaction_delay=_UNSET, dynamic_cells=_UNSET, workers: int = 1,
-                   symmetric=_UNSET):
+                   symmetric=_UNSET, projected=_UNSET):
     """Certified bracket `kpdyn.SpeedBracket` of the critical speed ratio k* of `layout` with
     `pursuers` pursuers; with `limits` for the dynamic game (`kpdyn.dynamic.critical_speed`), else
     the kinematic one (`kpdyn.kinematic.critical_speed`, which documents the search).
@@ -91,10 +93,10 @@ def critical_speed(layout: Layout, pursuers: int, *, limits=None, tol: float = 1
     `solver` (kinematic game only): another decider of each probe, `solver(game, method=...,
     evader="none", max_rounds=...)` returning an object with an `outcome`; `evader_waits=False`:
     the evader must pass at once on every arrival (see `kpdyn.Game`); `workers`: pursuer probes
-    decided at once, each in its own process (see `kpdyn.kinematic.critical_speed`); `symmetric`
-    (kinematic game only): as in `solve`.
+    decided at once, each in its own process (see `kpdyn.kinematic.critical_speed`); `symmetric`,
+    `projected` (kinematic game only): as in `solve`.
     """
-    kinematic_only = _kinematic_only(limits, symmetric=symmetric)
+    kinematic_only = _kinematic_only(limits, symmetric=symmetric, projected=projected)
     ladder = _dynamic_only(limits, cruise_ladder=cruise_ladder, creep=creep, position_error=position_error,
                            reaction_delay=reaction_delay, dynamic_cells=dynamic_cells)
     if solver is not None:

@@ -40,6 +40,8 @@ def test_critical_speed_prints_bracket(capsys):
     (["solve", "--layout", "regular:4", "--pursuers", "x", "--speed", "1"], "invalid int"),
     (["solve", "--layout", "regular:5", "--pursuers", "2", "--speed", "0.4", "--max-acceleration", "50",
       "--full-synthesis"], "--full-synthesis applies to the kinematic game only"),
+    (["critical-speed", "--layout", "regular:5", "--pursuers", "2", "--max-acceleration", "50",
+      "--projected-targets"], "--projected-targets applies to the kinematic game only"),
 ])
 def test_bad_input_exits_2_with_one_line(args, needle):
     res = run(*args)

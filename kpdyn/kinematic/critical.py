@@ -59,8 +59,9 @@ def check_bracket_options(layout, pursuers, options) -> tuple[float, float]:
     if options["method"] not in METHODS:
         raise InvalidInputError(f"method must be one of {METHODS}, got {options['method']!r}")
     check_evader_method(options["evader"])
-    if "symmetric" in options:
-        flag("symmetric", options["symmetric"])
+    for name in ("symmetric", "projected"):
+        if name in options:
+            flag(name, options[name])
     if options.get("h") is not None:
         positive("h", options["h"])
     reporter(options.get("progress"))

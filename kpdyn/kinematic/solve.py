@@ -19,7 +19,9 @@ from .evader_verdict import angular_certificate, check_evader_method, grid_certi
 from .formations import GroupCache
 from .grid_strategy import search_grid_strategies
 from .paper import paper_catalog
+from .projected import projected_targets
 from .strategy import Caps, Strategy, Tolerances, export_strategy
+from .symmetry import anchor_rotations
 from .synthesis import MAX_ROUNDS, STEADY_ROUNDS, synthesise
 from .transitions import bottleneck_kernel, distance_matrix, greedy_bottleneck
 
@@ -144,7 +146,7 @@ def _hub_roots(syn, hub_index):
 
 def solve(game: Game, *, method: str = "general", tol: float = MARGIN_TOL, max_rounds: int = MAX_ROUNDS,
           evader: str = "auto", h: float | None = None, progress=None, keep_partial: bool = True,
-          symmetric: bool = True) -> Solution:
+          symmetric: bool = True, projected: bool = False) -> Solution:
     """Decide `game`: evader certificate first, else synthesise and check a pursuer strategy.
 
     `method="general"` grows the strategy from every single-anchor, cut and leaving-set formation
@@ -176,6 +178,12 @@ def solve(game: Game, *, method: str = "general", tol: float = MARGIN_TOL, max_r
     of kpdyn before December 22; slower, and a different search path, so at some speeds the one
     wins where the other does not). `solution.stats["symmetric synthesis"]` says which ran.
 
+    `projected` (default False; kinematic, `method="general"`, `m >= 2`): where the synthesis finds
+    no hub, run it again with extra close-in targets projected onto the blocking sets
+    (`kinematic.projected`), which can win below the catalogue's speeds just above the angular bound.
+    It costs a second synthesis on every undecided probe. `solution.stats["projected targets"]`
+    says how many were added.
+
     Limits, refused up front with the reason (`InvalidInputError`): at most `n(n-1)` pursuers for
     `n` anchors (a formation uses at most one pursuer per lane; with `m >= n - 1` the pursuers win
     for every `k > 0`, the paper's theorem 2); and, when no angular evader certificate settles the
@@ -184,22 +192,24 @@ def solve(game: Game, *, method: str = "general", tol: float = MARGIN_TOL, max_r
     """
     require_game(game)
     return solve_with(game, method=method, tol=tol, max_rounds=max_rounds, evader=evader, h=h, progress=progress,
-                      keep_partial=keep_partial, symmetric=symmetric)
+                      keep_partial=keep_partial, symmetric=symmetric, projected=projected)
 
 
 def solve_with(game: Game, *, method: str, tol: float, max_rounds: int, lanes=None, model=None,
                checker=check_strategy, limits=None, evader: str = "auto", h=None, progress=None,
-               keep_partial: bool = True, symmetric: bool = True) -> Solution:
+               keep_partial: bool = True, symmetric: bool = True, projected: bool = False) -> Solution:
     """The pipeline of `solve` with another motion model (the dynamic layer uses it).
 
     `lanes`: the convex regions formations are built in (default the game's); `model`: the
     synthesis model (default kinematic); `checker(game, strategy) -> CheckReport` certifies the
-    result; `limits` is recorded on the solution; `symmetric` as in `solve` (kinematic model only).
+    result; `limits` is recorded on the solution; `symmetric` and `projected` as in `solve` (kinematic
+    model only).
     The evader certificates are kinematic: they hold for every motion model that is no stronger
     than the kinematic pursuers.
     """
     tol, max_rounds = check_options(game, method=method, tol=tol, max_rounds=max_rounds, evader=evader, h=h)
     symmetric = flag("symmetric", symmetric)
+    projected = flag("projected", projected)
     report = reporter(progress)
     timings = _Timings(report)
     with timings("evader certificate"):
@@ -208,7 +218,7 @@ def solve_with(game: Game, *, method: str, tol: float, max_rounds: int, lanes=No
         return Solution(game, Outcome.EVADER, method, None, cert, None, cert.reason, dict(timings), limits=limits)
     searchable(game.layout.n, game.pursuers)
     sol = _pursuer_side(game, method, tol, max_rounds, lanes, model, checker, limits, timings, keep_partial,
-                        symmetric)
+                        symmetric, projected)
     if sol.outcome == Outcome.PURSUERS:
         return sol
     with timings("grid certificate"):
@@ -268,7 +278,7 @@ class _Phase:
 
 
 def _pursuer_side(game, method, tol, max_rounds, lanes, model, checker, limits, timings, keep_partial,
-                  symmetric=True) -> Solution:
+                  symmetric=True, projected=False) -> Solution:
     """Synthesise and check a pursuer strategy (no evader certificate); without a hub, the partial
     strategy only if `keep_partial`."""
     with timings("formations"):
@@ -294,6 +304,21 @@ def _pursuer_side(game, method, tol, max_rounds, lanes, model, checker, limits, 
                          progress=round_done if timings.progress is not None else None)
     stats = {"formations": len(catalog), "rounds": syn.rounds, "synthesis nodes": len(syn.nodes),
              "line searches": syn.line_searches, "group solves": cache.solves, "symmetric synthesis": syn.symmetric}
+    if projected and syn.hub is None and model is None and method == "general" and game.pursuers >= 2:
+        with timings("projected targets"):
+            # with rotations the synthesis closes its targets under them: one anchor's samples suffice
+            one = symmetric and anchor_rotations(game.layout) is not None
+            extra = projected_targets(game, [0] if one else None)
+        if extra:
+            with timings("synthesis with projected targets"):
+                names = labels + [f"projected blocking {i}" for i in range(len(extra))]
+                again = synthesise(game, targets + extra, names, tol=tol, max_rounds=max_rounds, assignment=assignment,
+                                   model=model, symmetric=symmetric)
+            if again.hub is not None:
+                syn = again
+                stats.update({"rounds": syn.rounds, "synthesis nodes": len(syn.nodes),
+                              "line searches": syn.line_searches})
+        stats["projected targets"] = len(extra)
     grid = None
     if syn.hub is None and model is None and method == "general":
         with timings("grid strategy"):  # formations miss anchors where no one point blocks every lane
