@@ -94,6 +94,7 @@ QUICK = {
 }
 SLOW = {  # run as written, in the slow suite only
     "kpdyn critical-speed --layout regular:5 --pursuers 1",
+    "kpdyn critical-speed --layout regular:7 --pursuers 3 --tol 1e-3 --workers 2 --projected-targets",  # 3 minutes
     "kpdyn curve --layout regular:4 --pursuers 1 --capture-radius 0.02 --accelerations 50,100,1e3,1e4",
     "python examples/01_reproduce_brackets.py",  # six brackets, minutes
     "kpdyn sweep examples/study_dynamic_pentagon.toml --workers 1",  # 39 cells, 1-3 minutes
@@ -109,6 +110,8 @@ NOT_RUN = {  # times on 2 shared cores
     "python examples/01_reproduce_brackets.py --cases 11:5": "one process: 13-16 probes of 0.5-2 minutes each, not timed as a whole (README)",
     "kpdyn critical-speed --layout regular:11 --pursuers 5 --tol 1e-3 --workers 2":
         "2 minutes on both cores (README); 8 with --full-synthesis",
+    "kpdyn critical-speed --layout regular:9 --pursuers 4 --tol 1e-3 --workers 2 --projected-targets":
+        "12 minutes on both cores (README)",
     "kpdyn critical-speed --layout regular:12 --pursuers 6 --tol 1e-3 --workers 2":
         "11 minutes on both cores (README)",
     "kpdyn critical-speed --layout regular:13 --pursuers 6 --tol 1e-3 --workers 2":
