@@ -110,6 +110,8 @@ NOT_RUN = {  # times on 2 shared cores
     "python examples/01_reproduce_brackets.py --cases 11:5": "one process: 13-16 probes of 0.5-2 minutes each, not timed as a whole (README)",
     "kpdyn critical-speed --layout regular:11 --pursuers 5 --tol 1e-3 --workers 2":
         "2 minutes on both cores (README); 8 with --full-synthesis",
+    "kpdyn critical-speed --layout regular:7 --pursuers 3 --tol 1e-3 --workers 2 --projected-targets --scan 12":
+        "4 minutes on both cores (README); the same bracket search without --scan 12 runs in the slow suite",
     "kpdyn critical-speed --layout regular:9 --pursuers 4 --tol 1e-3 --workers 2 --projected-targets":
         "12 minutes on both cores (README)",
     "kpdyn critical-speed --layout regular:12 --pursuers 6 --tol 1e-3 --workers 2":
