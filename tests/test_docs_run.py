@@ -64,6 +64,8 @@ QUICK = {
     "kpdyn plot examples/results/pentagon_hexagon.nc --out curves.pdf --kind curves":
         "kpdyn plot RESULTS.nc --out curves.pdf --kind curves",
     # long runs made small (the originals are SLOW)
+    "kpdyn critical-speed --layout regular:7 --pursuers 3 --tol 1e-3 --workers 2 --projected-targets":
+        "kpdyn solve --layout regular:7 --pursuers 3 --speed 0.245 --projected-targets",  # one probe it wins
     "kpdyn critical-speed --layout regular:5 --pursuers 1": "kpdyn critical-speed --layout regular:5 --pursuers 1 --tol 0.01",
     "kpdyn curve --layout regular:4 --pursuers 1 --capture-radius 0.02 --accelerations 50,100,1e3,1e4":
         "kpdyn curve --layout regular:4 --pursuers 1 --capture-radius 0.02 --accelerations 1e4 --tol 0.01",
