@@ -75,18 +75,25 @@ def _area(p: np.ndarray) -> float:
     return 0.5 * abs(np.dot(p[:, 0], np.roll(p[:, 1], -1)) - np.dot(p[:, 1], np.roll(p[:, 0], -1)))
 
 
-def _distance(x: np.ndarray, p: np.ndarray) -> np.ndarray:
-    """Distance of points `x (N, 2)` to the convex counter-clockwise polygon (or point) `p`."""
+def _closest(x: np.ndarray, p: np.ndarray) -> np.ndarray:
+    """Nearest points `(N, 2)` of the convex counter-clockwise polygon (or point) `p` to points
+    `x (N, 2)`: `x` itself where it is inside."""
     if len(p) > 1:
-        p = p[np.hypot(*(p - np.roll(p, -1, axis=0)).T) > 1e-12]
+        p = p[np.hypot(*(p - np.roll(p, -1, axis=0)).T) > 1e-12]  # no zero-length edges
     if len(p) == 1:
-        return np.hypot(*(x - p[0]).T)
+        return np.broadcast_to(p[0], x.shape).copy()
     e = np.roll(p, -1, axis=0) - p
     w = x[:, None, :] - p[None]
     inside = (w[..., 0] * e[:, 1] - w[..., 1] * e[:, 0] <= 0).all(axis=1)
     t = np.clip((w * e).sum(-1) / (e * e).sum(-1), 0.0, 1.0)
-    edge = np.hypot(*(w - t[..., None] * e).transpose(2, 0, 1)).min(axis=1)
-    return np.where(inside, 0.0, edge)
+    foot = p[None] + t[..., None] * e[None]  # (N, E, 2): nearest point of each edge
+    best = foot[np.arange(len(x)), np.hypot(*(x[:, None, :] - foot).transpose(2, 0, 1)).argmin(axis=1)]
+    return np.where(inside[:, None], x, best)
+
+
+def _distance(x: np.ndarray, p: np.ndarray) -> np.ndarray:
+    """Distance of points `x (N, 2)` to the convex counter-clockwise polygon (or point) `p`."""
+    return np.hypot(*(x - _closest(x, p)).T)
 
 
 class BlockingSets:
@@ -139,20 +146,10 @@ class BlockingSets:
         y = x.copy()
         for i, p in enumerate(self.polygons):
             q, j = np.nonzero(cover == i)
-            if not len(q):
-                continue
-            if len(p) == 1:
-                y[q, j] = p[0]
-                continue
-            e = np.roll(p, -1, axis=0) - p
-            w = x[q, j][:, None, :] - p[None]
-            t = np.clip((w * e).sum(-1) / np.maximum((e * e).sum(-1), 1e-300), 0.0, 1.0)
-            foot = p[None] + t[..., None] * e[None]  # (Q, E, 2): nearest point of each edge
-            best = foot[np.arange(len(q)), np.hypot(*(w + p[None] - foot).transpose(2, 0, 1)).argmin(axis=1)]
-            inside = _distance(x[q, j], p) == 0.0
-            point = np.where(inside[:, None], x[q, j], best)
-            towards = p.mean(axis=0) - point
-            y[q, j] = point + inward * towards / np.maximum(np.hypot(*towards.T), 1e-300)[:, None]
+            if len(q):
+                point = _closest(x[q, j], p)
+                towards = p.mean(axis=0) - point  # zero for a one-point set
+                y[q, j] = point + inward * towards / np.maximum(np.hypot(*towards.T), 1e-300)[:, None]
         return y
 
     def sample_blocking(self, rng, count: int, low, high) -> np.ndarray:
