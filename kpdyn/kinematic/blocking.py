@@ -21,6 +21,7 @@ import itertools
 import numpy as np
 
 from ..game import Game
+from ._blocking_kernels import closest_points, polygon_distances
 from .regions import region_polygon
 
 __all__ = ["BlockingSets", "level_samples"]
@@ -75,25 +76,11 @@ def _area(p: np.ndarray) -> float:
     return 0.5 * abs(np.dot(p[:, 0], np.roll(p[:, 1], -1)) - np.dot(p[:, 1], np.roll(p[:, 0], -1)))
 
 
-def _closest(x: np.ndarray, p: np.ndarray) -> np.ndarray:
-    """Nearest points `(N, 2)` of the convex counter-clockwise polygon (or point) `p` to points
-    `x (N, 2)`: `x` itself where it is inside."""
+def _edges_only(p: np.ndarray) -> np.ndarray:
+    """Polygon `p` without its zero-length edges (a point stays a point), contiguous for the kernels."""
     if len(p) > 1:
-        p = p[np.hypot(*(p - np.roll(p, -1, axis=0)).T) > 1e-12]  # no zero-length edges
-    if len(p) == 1:
-        return np.broadcast_to(p[0], x.shape).copy()
-    e = np.roll(p, -1, axis=0) - p
-    w = x[:, None, :] - p[None]
-    inside = (w[..., 0] * e[:, 1] - w[..., 1] * e[:, 0] <= 0).all(axis=1)
-    t = np.clip((w * e).sum(-1) / (e * e).sum(-1), 0.0, 1.0)
-    foot = p[None] + t[..., None] * e[None]  # (N, E, 2): nearest point of each edge
-    best = foot[np.arange(len(x)), np.hypot(*(x[:, None, :] - foot).transpose(2, 0, 1)).argmin(axis=1)]
-    return np.where(inside[:, None], x, best)
-
-
-def _distance(x: np.ndarray, p: np.ndarray) -> np.ndarray:
-    """Distance of points `x (N, 2)` to the convex counter-clockwise polygon (or point) `p`."""
-    return np.hypot(*(x - _closest(x, p)).T)
+        p = p[np.hypot(*(p - np.roll(p, -1, axis=0)).T) > 1e-12]
+    return np.ascontiguousarray(p, dtype=float)
 
 
 class BlockingSets:
@@ -121,6 +108,9 @@ class BlockingSets:
         every = tuple(range(n_lanes))
         polygons.setdefault(every, game.layout.anchors[s][None, :])
         self.polygons = list(polygons.values())
+        self._edged = [_edges_only(p) for p in self.polygons]  # what the kernels take
+        self._vertices = np.concatenate(self._edged)
+        self._offsets = np.cumsum([0] + [len(p) for p in self._edged])
         index = {group: i for i, group in enumerate(polygons)}
         covers = set(_covers(n_lanes, m, index))
         for j in range(m):
@@ -131,8 +121,8 @@ class BlockingSets:
         """`(N, C)`: per configuration `x (N, m, 2)` and cover, the largest pursuer's distance."""
         n, m = x.shape[:2]
         d = np.zeros((n, m, len(self.polygons) + 1))  # the last column: no set, distance 0
-        for i, p in enumerate(self.polygons):
-            d[:, :, i] = _distance(x.reshape(-1, 2), p).reshape(n, m)
+        points = np.ascontiguousarray(x, dtype=float).reshape(-1, 2)
+        d[:, :, :-1] = polygon_distances(points, self._vertices, self._offsets).reshape(n, m, len(self.polygons))
         return d[:, np.arange(m)[None, :], self.covers].max(axis=-1)
 
     def __call__(self, x: np.ndarray) -> np.ndarray:
@@ -144,10 +134,10 @@ class BlockingSets:
         `inward` (distance units) towards its polygon's vertex mean, off the boundary."""
         cover = self.covers[self._cover_distances(x).argmin(axis=1)]  # (N, m)
         y = x.copy()
-        for i, p in enumerate(self.polygons):
+        for i, (p, edged) in enumerate(zip(self.polygons, self._edged)):
             q, j = np.nonzero(cover == i)
             if len(q):
-                point = _closest(x[q, j], p)
+                point = closest_points(np.ascontiguousarray(x[q, j], dtype=float), edged)
                 towards = p.mean(axis=0) - point  # zero for a one-point set
                 y[q, j] = point + inward * towards / np.maximum(np.hypot(*towards.T), 1e-300)[:, None]
         return y

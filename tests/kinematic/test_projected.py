@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 import kpdyn
+from kpdyn.kinematic._blocking_kernels import closest_points, polygon_distances
 from kpdyn.kinematic.blocking import BlockingSets, _covers, level_samples
 from kpdyn.kinematic.checker import check_strategy
 from kpdyn.kinematic.projected import projected_targets
@@ -18,6 +19,46 @@ def _blocks(game, s, x):
     ls = lane_set(game)
     out = [i for i, lane in enumerate(game.layout.lanes) if lane.source == s]
     return (margins(ls, x).max(axis=1)[:, out] >= 0.0).all(axis=1)
+
+
+def _closest_by_sampling(x, p, samples=20001):
+    """Nearest points of polygon `p`'s boundary, sampled evenly along every edge, and whether each
+    point of `x` is inside (a point sees every vertex-to-vertex edge turning left)."""
+    e = np.roll(p, -1, axis=0) - p
+    t = np.linspace(0.0, 1.0, samples // len(p))
+    boundary = (p[:, None] + t[None, :, None] * e[:, None]).reshape(-1, 2)
+    near = boundary[np.hypot(*(x[:, None] - boundary[None]).transpose(2, 0, 1)).argmin(axis=1)]
+    cross = e[None, :, 0] * (x[:, None, 1] - p[None, :, 1]) - e[None, :, 1] * (x[:, None, 0] - p[None, :, 0])
+    return near, (cross >= 0).all(axis=1)
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_polygon_kernels_match_sampled_boundaries(seed):
+    """The compiled nearest points and distances equal a sampled boundary's to its spacing, inside
+    points are their own nearest points at distance 0, and a one-point set is its point."""
+    rng = np.random.default_rng(seed)
+    polygons = []
+    for _ in range(3):
+        angles = np.sort(rng.uniform(0, 2 * np.pi, rng.integers(3, 40)))
+        polygons.append(rng.uniform(-1, 1, 2) + rng.uniform(0.1, 1.0) * np.c_[np.cos(angles), np.sin(angles)])
+    polygons.append(rng.uniform(-1, 1, (1, 2)))
+    x = rng.uniform(-2.5, 2.5, (400, 2))
+    offsets = np.cumsum([0] + [len(p) for p in polygons])
+    distances = polygon_distances(x, np.concatenate(polygons), offsets)
+    for i, p in enumerate(polygons):
+        found = closest_points(x, p)
+        assert np.allclose(np.hypot(*(x - found).T), distances[:, i], rtol=0, atol=1e-15)
+        if len(p) == 1:
+            assert np.array_equal(found, np.broadcast_to(p[0], x.shape))
+            continue
+        near, inside = _closest_by_sampling(x, p)
+        assert inside.any() and not inside.all()
+        assert np.array_equal(found[inside], x[inside]) and (distances[inside, i] == 0).all()
+        # the sampled boundary point is at most half a spacing from the true nearest one
+        spacing = np.hypot(*(np.roll(p, -1, axis=0) - p).T).max() / (20001 // len(p) - 1)
+        gap = np.hypot(*(x - near).T)[~inside]
+        assert (distances[~inside, i] <= gap + 1e-12).all()
+        assert (distances[~inside, i] >= gap - spacing / 2 - 1e-12).all()
 
 
 @pytest.mark.parametrize("lanes, m, groups", [
