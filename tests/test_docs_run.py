@@ -116,6 +116,10 @@ NOT_RUN = {  # times on 2 shared cores
         "4 minutes on both cores (README); the same bracket search without --scan 12 runs in the slow suite",
     "kpdyn critical-speed --layout regular:9 --pursuers 4 --tol 1e-3 --workers 2 --projected-targets":
         "12 minutes on both cores (README)",
+    "kpdyn critical-speed --layout regular:11 --pursuers 5 --tol 1e-3 --workers 2 --projected-targets":
+        "9.5 minutes on both cores, 5.7 GB (README)",
+    "kpdyn critical-speed --layout regular:13 --pursuers 6 --tol 1e-3 --workers 2 --projected-targets":
+        "53 minutes on both cores, 21.9 GB (README)",
     "kpdyn critical-speed --layout regular:12 --pursuers 6 --tol 1e-3 --workers 2":
         "11 minutes on both cores (README)",
     "kpdyn critical-speed --layout regular:13 --pursuers 6 --tol 1e-3 --workers 2":
