@@ -17,6 +17,8 @@ condition fails, so no such certificate exists; all entries positive says only t
 found no failure. A level may be one per anchor (`a_s`; the condition is then
 `phi_t - a_t - k |st| > 0`).
 
+The seconds column leaves out building the blocking sets, once per speed ratio.
+
 Blocking sets are `kpdyn.kinematic.blocking.BlockingSets`, from circumscribed polygons of the
 regions by default (so `phi` is a lower bound on the distance to blocking), inscribed with
 `--inner`. Samples start at random blocking configurations and are pushed along random directions
@@ -49,11 +51,15 @@ def _slack(game: kpdyn.Game, phi, lanes, s: int, x: np.ndarray, levels) -> np.nd
     return best
 
 
-def worst_slack(game: kpdyn.Game, levels, samples: int, rng, **polygons) -> np.ndarray:
+def blocking_sets(game: kpdyn.Game, **polygons) -> list[BlockingSets]:
+    """`phi_s` of every anchor; `polygons`: `inner`, `segments` of `BlockingSets`."""
+    return [BlockingSets(game, s, **polygons) for s in range(game.layout.n)]
+
+
+def worst_slack(game: kpdyn.Game, phi, levels, samples: int, rng) -> np.ndarray:
     """Per anchor, the least sampled slack of the best lane on the level set `phi_s = a_s`
-    (`levels`: `a_s` per anchor); `polygons`: `inner`, `segments` of `BlockingSets`."""
+    (`phi`: `blocking_sets(game)`; `levels`: `a_s` per anchor)."""
     layout = game.layout
-    phi = [BlockingSets(game, s, **polygons) for s in range(layout.n)]
     lanes = lane_set(game)
     low, high = layout.anchors.min(axis=0), layout.anchors.max(axis=0)
     worst = np.full(layout.n, np.inf)
@@ -63,9 +69,10 @@ def worst_slack(game: kpdyn.Game, levels, samples: int, rng, **polygons) -> np.n
     return worst
 
 
-def refute(game: kpdyn.Game, levels, s: int, depth: int, cap: int | None = None, **polygons) -> str:
+def refute(game: kpdyn.Game, phi, levels, s: int, depth: int, cap: int | None = None) -> str:
     """Search boxes of configurations at `s`, halving every pursuer's square per step, for a
-    configuration that breaks the level condition (`levels`: one level per anchor).
+    configuration that breaks the level condition (`phi`: `blocking_sets(game)`; `levels`: one
+    level per anchor).
 
     Every function involved is 1-Lipschitz in the largest displacement, so with `rho` the half
     diagonal of a square, a box centre `x` with `slack(x) + |phi_s(x) - level| < 0` proves a level-set
@@ -74,7 +81,6 @@ def refute(game: kpdyn.Game, levels, s: int, depth: int, cap: int | None = None,
     boxes of least slack are split at each step: a refutation is still a proof, "no failure" is not.
     """
     layout, m = game.layout, game.pursuers
-    phi = [BlockingSets(game, t, **polygons) for t in range(layout.n)]
     lanes = lane_set(game)
     low, high = layout.anchors.min(axis=0), layout.anchors.max(axis=0)
     half = 0.5 * (high - low).max()
@@ -143,10 +149,11 @@ def main():
         print("| k | a | anchor | result | seconds |\n|---|---|---|---|---|")
         for k in speeds:
             game = kpdyn.Game(layout, args.pursuers, k, capture_radius=args.capture_radius)
+            phi = blocking_sets(game, **polygons)
             for text, level in levels:
                 for s in anchors:
                     start = time.perf_counter()
-                    found = refute(game, level, s, args.refute, args.cap, **polygons)
+                    found = refute(game, phi, level, s, args.refute, args.cap)
                     print(f"| {k} | {text} | {s} | {found} | {time.perf_counter() - start:.0f} |", flush=True)
                     if found.startswith("refuted"):
                         break
@@ -155,9 +162,10 @@ def main():
     print("|---|---|---|---|---|---|")
     for k in speeds:
         game = kpdyn.Game(layout, args.pursuers, k, capture_radius=args.capture_radius)
+        phi = blocking_sets(game, **polygons)
         for text, level in levels:
             start = time.perf_counter()
-            worst = worst_slack(game, level, args.samples, np.random.default_rng(0), **polygons)
+            worst = worst_slack(game, phi, level, args.samples, np.random.default_rng(0))
             failing = f"{int((worst < 0).sum())} of {layout.n}"
             print(f"| {k} | {text} | {worst.min():+.4f} | {int(worst.argmin())} | {failing} "
                   f"| {time.perf_counter() - start:.0f} |", flush=True)
