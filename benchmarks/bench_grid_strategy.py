@@ -1,11 +1,16 @@
 """The one-pursuer grid strategy: cost against the cell side, printed as a table (medians).
 
-    python benchmarks/bench_grid_strategy.py [--repeat 3]
+    python benchmarks/bench_grid_strategy.py [--repeat 3] [--pair]
 
 Rows: random layout seed 101 (six anchors, two inside the hull) at k = 0.62 and 0.60, the regular
 pentagon at k = 0.815; cell sides 0.8, 0.4 (the default) and 0.2 % of the diameter. The grid has
 about (1.2 / h)^2 points per anchor, and each round is a distance transform and a breadth-first
 growth per anchor, so the cost grows as n / h^2 per round.
+
+`--pair`: the two-pursuer (mover, guard) attractor of `pair_grid_strategy` on seed 101 at
+k = 0.30, 0.28 and 0.26, on guard lattices of 12, 20 and 28 posts a side (and the anchors). Per
+round it runs `n Q` distance transforms and `n Q (n - 1)` minima over the posts a guard reaches,
+so with `Q = lattice^2` posts the cost grows as `lattice^4 N` (`N` mover points).
 """
 
 import argparse
@@ -15,12 +20,31 @@ from _timing import timed
 from bench_random_layouts import random_layout
 from kpdyn.kinematic.checker import check_strategy
 from kpdyn.kinematic.grid_strategy import grid_strategy
+from kpdyn.kinematic.pair_grid_strategy import guard_posts, pair_grid_strategy
+
+
+def pair(repeat: int):
+    layout = random_layout(101, 6)
+    pair_grid_strategy(kpdyn.Game(layout, 2, 0.4), posts=guard_posts(kpdyn.Game(layout, 2, 0.4), 4))  # compile
+    print(f"{'k':>5s} {'lattice':>7s} {'posts':>5s} {'rounds':>6s} {'nodes':>6s} {'hub':>5s} {'pair s':>7s} "
+          f"{'check s':>7s}")
+    for k in (0.30, 0.28, 0.26):
+        game = kpdyn.Game(layout, 2, k)
+        for lattice in (12, 20, 28):
+            t, res = timed(lambda: pair_grid_strategy(game, posts=guard_posts(game, lattice)), repeat)
+            tc, ok = (timed(lambda: check_strategy(game, res.strategy).ok, repeat) if res.success else (0.0, None))
+            st = res.stats
+            print(f"{k:5.3f} {lattice:7d} {st['pair posts']:5d} {st['pair rounds']:6d} {st.get('pair nodes', 0):6d} "
+                  f"{str(bool(res.success and ok)):>5s} {t:7.2f} {tc:7.3f}", flush=True)
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--pair", action="store_true", help="the two-pursuer attractor with a moving guard instead")
     args = ap.parse_args()
+    if args.pair:
+        return pair(args.repeat)
     cases = [("seed 101", random_layout(101, 6), 0.62), ("seed 101", random_layout(101, 6), 0.60),
              ("pentagon", kpdyn.regular_polygon(5), 0.815)]
     grid_strategy(kpdyn.Game(kpdyn.regular_polygon(4), 1, 0.8))  # compile the kernel first

@@ -110,8 +110,9 @@ def pentagon_two():
 
 @pytest.fixture(scope="module")
 def partial():
-    """Undecided, with a checked strategy that wins from its own nodes (no hub)."""
-    return kpdyn.solve(kpdyn.Game(kpdyn.regular_polygon(6), 2, 0.52), max_rounds=1)
+    """Undecided, with a checked strategy that wins from its own nodes (no hub; formations only, as
+    the moving-guard grid strategy wins here in one round)."""
+    return kpdyn.solve(kpdyn.Game(kpdyn.regular_polygon(6), 2, 0.52), max_rounds=1, method="formations")
 
 
 @pytest.fixture(scope="module")

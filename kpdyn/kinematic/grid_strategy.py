@@ -15,10 +15,11 @@ itself is one too (the pursuer there captures). Ranks grow in rounds:
 
 With more pursuers, the others stand still at guard posts (at an anchor a guard holds every lane
 into it, and catches the ball resting there), which is the same computation with the lanes they
-hold added. Responses come from a Euclidean distance transform of each anchor's ranked points per
-round. A grid point ranked at every anchor is a hub. The strategy exported from it replaces chains of
-neighbour moves by the longest straight moves that stay valid, and is certified by the
-independent `checker.check_strategy` like every other pursuer verdict.
+hold added (`pair_grid_strategy` lets a second pursuer change post in its answers). Responses
+come from a Euclidean distance transform of each anchor's ranked points per round. A grid point
+ranked at every anchor is a hub. The strategy exported from it replaces chains of neighbour moves
+by the longest straight moves that stay valid, and is certified by the independent
+`checker.check_strategy` like every other pursuer verdict.
 """
 
 from __future__ import annotations
@@ -39,12 +40,12 @@ from .regions import lane_set, margins
 from .strategy import Caps, Responses, Strategy, StrategyNode
 
 __all__ = ["GridStrategyResult", "grid_strategy", "with_idle_pursuers", "search_grid_strategies", "DEFAULT_RELATIVE_H",
-           "MAX_GUARD_SETS"]
+           "MAX_GUARD_SETS", "grid_points", "compact_ranks",
+           "longest_move"]
 
 DEFAULT_RELATIVE_H = 0.004  # cell side / layout diameter
 MARGIN = 0.1  # the grid covers the anchors' bounding box grown by this fraction of the diameter
 MAX_GUARD_SETS = 24  # anchor sets tried as guard posts with m > 1 (on a grid twice as coarse)
-GUARD_GRID = 12  # with m = 2, then guard posts on a GUARD_GRID^2 lattice over the anchors' box (4x as coarse)
 
 
 @dataclass(frozen=True)
@@ -57,6 +58,17 @@ class GridStrategyResult:
     stats: dict = field(default_factory=dict)
 
 
+def grid_points(layout, h: float) -> tuple[np.ndarray, int, int]:
+    """Points `(ny * nx, 2)` of a square grid of side `h` over the anchors' box grown by `MARGIN` of
+    the diameter, row-major (id `iy * nx + ix`), and `ny`, `nx`."""
+    p = layout.anchors
+    pad = MARGIN * layout.scale
+    lo, hi = p.min(axis=0) - pad, p.max(axis=0) + pad
+    nx, ny = (int(math.ceil((hi - lo)[i] / h)) + 1 for i in (0, 1))
+    gx, gy = lo[0] + h * np.arange(nx), lo[1] + h * np.arange(ny)
+    return np.stack(np.meshgrid(gx, gy), -1).reshape(-1, 2), ny, nx
+
+
 class _Attractor:
     """Ranked grid points per anchor; the capture point of anchor `s` has id `N + s`."""
 
@@ -64,11 +76,7 @@ class _Attractor:
         layout = game.layout
         self.game, self.h, self.n = game, h, layout.n
         p = layout.anchors
-        pad = MARGIN * layout.scale
-        lo, hi = p.min(axis=0) - pad, p.max(axis=0) + pad
-        self.nx, self.ny = (int(math.ceil((hi - lo)[i] / h)) + 1 for i in (0, 1))
-        gx, gy = lo[0] + h * np.arange(self.nx), lo[1] + h * np.arange(self.ny)
-        self.points = np.stack(np.meshgrid(gx, gy), -1).reshape(-1, 2)  # row-major: id = iy * nx + ix
+        self.points, self.ny, self.nx = grid_points(layout, h)
         self.N = len(self.points)
         self.guards = guards
         self.delta = tol * layout.scale
@@ -222,27 +230,37 @@ class _Exporter:
             if rank == 0:
                 self.nodes[self.index[(s, q)]] = StrategyNode(s, self.where(s, q), 0, None, Responses())
                 continue
-            chain = [int(att.parent[s, q])]
-            while chain[-1] < att.N and self.rank(s, chain[-1]) > 0:
-                chain.append(int(att.parent[s, chain[-1]]))
-            y, responses = chain[0], self.edges(s, q, chain[0])
-            step = 1
-            while step < len(chain):  # the farthest ancestor a straight move reaches, tried at doubling steps
-                far = chain[min(2 * step, len(chain)) - 1]
-                got = self.edges(s, q, far)
-                if got is None:
-                    break
-                y, responses = far, got
-                step *= 2
+            y, responses = longest_move(int(att.parent[s, q]), lambda z: int(att.parent[s, z]),
+                                        lambda z: z < att.N and self.rank(s, z) > 0, lambda z: self.edges(s, q, z))
             if responses is None:  # cannot happen: the neighbour move was valid when it was ranked
                 raise RuntimeError(f"grid strategy: point {q} at anchor {s} lost its move")
             self.nodes[self.index[(s, q)]] = StrategyNode(
                 s, self.where(s, q), rank, self.visit(s, y),
                 Responses({t: self.visit(t, z) for t, z in responses.items()}))
-        return _compact_ranks(self.nodes)
+        return compact_ranks(self.nodes)
 
 
-def _compact_ranks(nodes: list[StrategyNode]) -> list[StrategyNode]:
+def longest_move(first: int, parent, walks_on, edges):
+    """`(y, edges(y))` for the farthest ancestor `y` a straight move reaches along a chain of
+    neighbour moves: `first` the parent of the moving point, `parent(z)` the next link, `walks_on(z)`
+    whether the chain goes on past `z`, `edges(z)` the responses of the move to `z` or None.
+    Ancestors are tried at doubling steps; the first link is the move that ranked the point."""
+    chain = [first]
+    while walks_on(chain[-1]):
+        chain.append(parent(chain[-1]))
+    y, responses = chain[0], edges(chain[0])
+    step = 1
+    while step < len(chain):
+        far = chain[min(2 * step, len(chain)) - 1]
+        got = edges(far)
+        if got is None:
+            break
+        y, responses = far, got
+        step *= 2
+    return y, responses
+
+
+def compact_ranks(nodes: list[StrategyNode]) -> list[StrategyNode]:
     """The same nodes ranked by their longest path to a rank-0 node: still strictly decreasing along
     every edge, and no larger than the number of nodes (the grid ranks count neighbour moves)."""
     rank = [0] * len(nodes)
@@ -307,10 +325,12 @@ def with_idle_pursuers(strategy: Strategy, pursuers: int) -> Strategy:
 def search_grid_strategies(game: Game, *, tol: float = MARGIN_TOL, max_rounds: int = 64) -> GridStrategyResult:
     """The first grid strategy found for `game`: one pursuer alone (the others, if any, wait at its
     hub), then with `m > 1` the others as guards at each set of `m - 1` anchors (at most
-    `MAX_GUARD_SETS` sets, on a grid of twice the default cell side), then with `m = 2` the guard
-    at each point of a `GUARD_GRID` x `GUARD_GRID` lattice over the anchors' bounding box (on a
-    grid of four times the default cell side: about 2 s for six anchors). `max_rounds`: rounds of
-    passes of each attractor."""
+    `MAX_GUARD_SETS` sets, on a grid of twice the default cell side), then with `m = 2` the
+    (mover, guard) attractor of `pair_grid_strategy`, whose guard changes post in its answers, on
+    each lattice of `PAIR_LATTICES` in turn (a few seconds for six anchors on the first, 10-20 on
+    the second). `max_rounds`: rounds of passes of each attractor."""
+    from .pair_grid_strategy import PAIR_LATTICES, guard_posts, pair_grid_strategy  # it builds on this module
+
     one = Game(game.layout, 1, game.pursuer_speed, game.evader_speed, game.capture_radius, game.evader_waits)
     result = grid_strategy(one, tol=tol, max_rounds=max_rounds)
     m = game.pursuers
@@ -319,18 +339,18 @@ def search_grid_strategies(game: Game, *, tol: float = MARGIN_TOL, max_rounds: i
         note = f" (one pursuer plays it, {m - 1} wait there)" if m > 1 else ""
         return GridStrategyResult(result.success, result.message + note, strategy, result.stats)
     p, scale, tried = game.layout.anchors, game.layout.scale, 0
-    posts = [(p[list(c)], 2) for c in itertools.islice(itertools.combinations(range(game.layout.n), m - 1),
-                                                         MAX_GUARD_SETS)]
-    if m == 2:
-        lo, hi = p.min(axis=0), p.max(axis=0)
-        lattice = np.stack(np.meshgrid(np.linspace(lo[0], hi[0], GUARD_GRID), np.linspace(lo[1], hi[1], GUARD_GRID)),
-                           -1).reshape(-1, 1, 2)
-        posts += [(q, 4) for q in lattice]
-    for guards, coarse in posts:
+    for c in itertools.islice(itertools.combinations(range(game.layout.n), m - 1), MAX_GUARD_SETS):
         tried += 1
-        guarded = grid_strategy(game, tol=tol, guards=guards, h=coarse * DEFAULT_RELATIVE_H * scale,
+        guarded = grid_strategy(game, tol=tol, guards=p[list(c)], h=2 * DEFAULT_RELATIVE_H * scale,
                                 max_rounds=max_rounds)
         if guarded.success:
-            return GridStrategyResult(True, guarded.message, guarded.strategy, {**guarded.stats, "guard sets tried": tried})
-    return GridStrategyResult(False, result.message + f"; nor with guards at {tried} post(s)", None,
-                              {**result.stats, "guard sets tried": tried})
+            return GridStrategyResult(True, guarded.message, guarded.strategy,
+                                      {**guarded.stats, "guard sets tried": tried})
+    message = result.message + f"; nor with guards at {tried} anchor set(s)"
+    if m == 2:
+        for lattice in PAIR_LATTICES:
+            pair = pair_grid_strategy(game, tol=tol, max_rounds=max_rounds, posts=guard_posts(game, lattice))
+            if pair.success:
+                return GridStrategyResult(True, pair.message, pair.strategy, {**pair.stats, "guard sets tried": tried})
+        message += f"; nor with a moving guard ({pair.message})"
+    return GridStrategyResult(False, message, None, {**result.stats, "guard sets tried": tried})

@@ -1,0 +1,295 @@
+"""Two-pursuer strategies from an attractor over (mover, guard) pairs: the guard moves too.
+
+`grid_strategy` lets one pursuer move on a grid while the others stand still at fixed posts all
+game long. Here the second pursuer, the *guard*, stands at one of a finite set of posts (a
+lattice over the anchors' box, and the anchors themselves) and may change post in every response
+to a pass, so both pursuers can herd the ball, anchor by anchor, to where they can trap it. The
+states at anchor `s` are pairs `(q, x)`: guard at post `q`, mover at grid point `x` (or at the
+anchor, in capture). Ranks grow in rounds, as in `grid_strategy`:
+
+- rank 0: either pursuer captures (within `r`), or the pair blocks every lane out of `s`;
+- in round `R` a state `(q, x)` joins by a move of the mover to a grid neighbour `y` (or straight
+  in to capture) while the guard stands still, every lane out of `s` held at both ends by the
+  mover or all along by the guard, or answered: a state `(q', z)` of an earlier round at the
+  lane's target with `|q - q'|` and `|x - z|` within the pass's reach, with the move's length to
+  spare on the mover's side so that the same state answers from both ends.
+
+Answers come from a Euclidean distance transform of the ranked mover points of each (anchor, post)
+per round, minimised over the posts within reach. A state ranked at every anchor is a hub. The
+exported strategy is certified by the independent `checker.check_strategy` (`solve` checks it).
+Cost per round: `n Q` distance transforms of `N` grid points plus `n Q L` minima over the posts
+within reach (`Q` posts, `L = n - 1` lanes per anchor).
+"""
+
+from __future__ import annotations
+
+import heapq
+import math
+import time
+
+import numpy as np
+from scipy import ndimage
+
+from ..errors import InvalidInputError
+from ..game import Game
+from ..numerics import MARGIN_TOL
+from ._grid_strategy_kernels import grow_round
+from ._pair_grid_kernels import answer_slack
+from .grid_strategy import DEFAULT_RELATIVE_H, GridStrategyResult, compact_ranks, grid_points, longest_move
+from .regions import lane_set, margins
+from .strategy import Caps, Responses, Strategy, StrategyNode
+
+__all__ = ["pair_grid_strategy", "guard_posts", "PAIR_RELATIVE_H", "PAIR_POSTS", "PAIR_LATTICES"]
+
+PAIR_RELATIVE_H = 4 * DEFAULT_RELATIVE_H  # the mover's cell side / layout diameter
+PAIR_POSTS = 12  # guard posts: a PAIR_POSTS x PAIR_POSTS lattice over the anchors' box, and the anchors
+PAIR_LATTICES = (12, 20)  # the lattices `search_grid_strategies` tries in turn (cost grows as lattice^4)
+
+
+def guard_posts(game: Game, lattice: int = PAIR_POSTS) -> np.ndarray:
+    """Posts `(lattice^2 + n, 2)`: a lattice over the anchors' bounding box, then the anchors."""
+    p = game.layout.anchors
+    lo, hi = p.min(axis=0), p.max(axis=0)
+    grid = np.stack(np.meshgrid(np.linspace(lo[0], hi[0], lattice), np.linspace(lo[1], hi[1], lattice)),
+                    -1).reshape(-1, 2)
+    return np.vstack([grid, p])
+
+
+class _PairAttractor:
+    """Ranks `(n, Q, N)` of (guard post, mover point) per anchor; mover capture at anchor `s` is id `N + s`."""
+
+    def __init__(self, game: Game, h: float, tol: float, posts: np.ndarray):
+        layout = game.layout
+        self.game, self.h, self.n = game, h, layout.n
+        self.points, self.ny, self.nx = grid_points(layout, h)
+        self.N, self.posts, self.Q = len(self.points), posts, len(posts)
+        self.delta = tol * layout.scale
+        p, r = layout.anchors, game.capture_radius
+        self.lanes = [lane_set(game, layout.lanes_from(s)) for s in range(self.n)]
+        if max(len(ls) for ls in self.lanes) > 63:
+            raise InvalidInputError(f"the pair grid strategy handles at most 64 anchors, got {self.n}")
+        self.reach = [game.pursuer_speed * ls.lengths / game.evader_speed - self.delta for ls in self.lanes]
+        post_gap = np.hypot(*(posts[:, None, :] - posts[None, :, :]).transpose(2, 0, 1))
+        # per anchor and lane: for every post, the posts a guard there reaches in the pass
+        self.neighbours = [[[np.flatnonzero(post_gap[q] <= rho) for q in range(self.Q)] for rho in self.reach[s]]
+                           for s in range(self.n)]
+        self.csr = []  # the same lists per anchor for the kernel: pointers (L, Q + 1) into one index array
+        for s in range(self.n):
+            sizes = np.array([[len(near) for near in lane] for lane in self.neighbours[s]], dtype=np.int64)
+            ptr = np.concatenate([np.zeros((len(sizes), 1), np.int64), np.cumsum(sizes, axis=1)], axis=1)
+            ptr += np.concatenate([[0], np.cumsum(sizes.sum(axis=1))[:-1]])[:, None]
+            idx = np.concatenate([near for lane in self.neighbours[s] for near in lane]).astype(np.int64)
+            self.csr.append((ptr, idx))
+        shape = (self.n, self.Q, self.N)
+        self.rank = np.full(shape, -1, dtype=np.int64)
+        self.parent = np.full(shape, -1, dtype=np.int64)
+        self.round = np.full(shape, -1, dtype=np.int16)  # the round a state was ranked in
+        self.held, self.full = [], []
+        for s in range(self.n):
+            bits = np.int64(1) << np.arange(len(self.lanes[s]), dtype=np.int64)
+            mover = ((margins(self.lanes[s], self.points) >= self.delta) * bits).sum(axis=1).astype(np.int64)
+            guard = ((margins(self.lanes[s], posts) >= self.delta) * bits).sum(axis=1).astype(np.int64)
+            held = mover[None, :] | guard[:, None]  # (Q, N)
+            self.held.append(held)
+            self.full.append(np.int64(bits.sum()))
+            caught = np.hypot(*(self.points - p[s]).T) <= r * (1 - 1e-9)
+            guard_caught = np.hypot(*(posts - p[s]).T) <= r
+            zero = (held == bits.sum()) | caught[None, :] | guard_caught[:, None]
+            self.rank[s][zero] = 0
+            self.round[s][zero] = 0
+        self.base = 1
+
+    def nearest(self, t: int, q: int, before: int):
+        """Distance from every mover point to the nearest state `(q, z)` at `t` ranked in a round
+        before `before` (or the capture point), and that point's id (`N + t`: the capture point)."""
+        ranked = ((self.round[t, q] >= 0) & (self.round[t, q] < before)).reshape(self.ny, self.nx)
+        cap = np.hypot(*(self.points - self.game.layout.anchors[t]).T)
+        if not ranked.any():
+            return cap, np.full(self.N, self.N + t)
+        d, (iy, ix) = ndimage.distance_transform_edt(~ranked, sampling=self.h, return_indices=True)
+        d, ids = d.ravel(), (iy * self.nx + ix).ravel()
+        use_cap = cap < d
+        return np.where(use_cap, cap, d), np.where(use_cap, self.N + t, ids)
+
+    def _update_distances(self, before: int, changed: np.ndarray) -> None:
+        """Refresh `self.dist (n, Q, N)`, the `nearest(t, q, before)` distances, on the rows `changed (n, Q)`."""
+        for t, q in zip(*np.nonzero(changed)):
+            self.dist[t, q] = self.nearest(int(t), int(q), before)[0]
+
+    def grow(self, rounds: int) -> int:
+        """Up to `rounds` rounds; stops at a hub or when a round adds nothing. Returns rounds run."""
+        p = self.game.layout.anchors
+        done = 0
+        self.dist = np.empty((self.n, self.Q, self.N))
+        changed = np.ones((self.n, self.Q), dtype=bool)  # rows ranked anew in the last round
+        for R in range(1, rounds + 1):
+            if self.hub() is not None or R > np.iinfo(np.int16).max:
+                break
+            self._update_distances(R, changed)
+            dist, was = self.dist, changed
+            changed = np.zeros_like(was)
+            added, top = 0, self.base
+            for s in range(self.n):
+                ls = self.lanes[s]
+                cap_d = np.hypot(*(self.points - p[s]).T)
+                targets, reach = ls.targets.astype(np.int64), np.asarray(self.reach[s], float)
+                slack = np.empty((len(ls), self.N))
+                for q in range(self.Q):
+                    rank = self.rank[s, q]
+                    seeds = np.flatnonzero(rank < 0)
+                    # the last round exhausted this row's moves: only answers that changed can add to it
+                    if not len(seeds) or not any(was[t, self.neighbours[s][l][q]].any() for l, t in enumerate(targets)):
+                        continue
+                    answer_slack(dist, targets, reach, *self.csr[s], q, slack)
+                    before = rank < 0
+                    added += grow_round(rank, self.parent[s, q], self.held[s][q], slack, self.base, self.ny, self.nx,
+                                        self.h, self.delta, len(ls), seeds, cap_d[seeds], self.full[s], self.N + s)
+                    new = before & (rank >= 0)
+                    if new.any():
+                        top = max(top, int(rank[new].max()))
+                        self.round[s, q, new] = R
+                        changed[s, q] = True
+            self.base = top + 1
+            done = R
+            if not added:
+                break
+        return done
+
+    def hub(self):
+        """`(q, x)` ranked at every anchor with the least largest rank, or None."""
+        ok = (self.rank >= 0).all(axis=0)
+        if not ok.any():
+            return None
+        worst = np.where(ok, self.rank.max(axis=0), np.iinfo(np.int64).max)
+        q, x = np.unravel_index(int(np.argmin(worst)), worst.shape)
+        return int(q), int(x)
+
+
+class _PairExporter:
+    """Strategy nodes reachable from the hub; chains of neighbour moves are cut short."""
+
+    def __init__(self, att: _PairAttractor):
+        self.att = att
+        self.index: dict[tuple[int, int, int], int] = {}
+        self.nodes: list = []
+        self.todo: list = []  # heap of (-round, state): every edge leads to a state of the same or an earlier round
+        self.cache: dict = {}  # (anchor, post, round) -> nearest(...), for the round being exported
+
+    def mover(self, x: int) -> np.ndarray:
+        att = self.att
+        return att.game.layout.anchors[x - att.N] if x >= att.N else att.points[x]
+
+    def rank(self, s: int, q: int, x: int) -> int:
+        return 0 if x >= self.att.N else int(self.att.rank[s, q, x])
+
+    def visit(self, s: int, q: int, x: int) -> int:
+        key = (s, q, x)
+        if key not in self.index:
+            self.index[key] = len(self.nodes)
+            self.nodes.append(None)
+            heapq.heappush(self.todo, (-self.round_of(s, q, x), key))
+        return self.index[key]
+
+    def round_of(self, s: int, q: int, x: int) -> int:
+        return 0 if x >= self.att.N else int(self.att.round[s, q, x])
+
+    def held(self, s: int, q: int, x: int) -> np.ndarray:
+        att = self.att
+        L = len(att.lanes[s])
+        if x >= att.N:  # the move ends in capture: it holds what its start holds
+            return np.ones(L, dtype=bool)
+        return ((att.held[s][q, x] >> np.arange(L)) & 1).astype(bool)
+
+    def answer(self, s: int, l: int, q: int, x: int, y: int):
+        """For the move `x -> y` at `s` with the guard at `q`: the state `(q', z)` at the lane's
+        target, ranked before the round of `(s, q, x)`, nearest either end of the move among the
+        posts the guard reaches, if it is within reach of both ends; else None."""
+        att = self.att
+        t, rho = int(att.lanes[s].targets[l]), att.reach[s][l]
+        before = self.round_of(s, q, x)
+        ends = [self.mover(x), self.mover(y)]  # the checker measures a response from both ends of the move
+        for end in (x, y) if y < att.N else (x,):
+            best = None
+            for q2 in att.neighbours[s][l][q]:
+                key = (t, int(q2), before)
+                if key not in self.cache:
+                    self.cache[key] = att.nearest(t, int(q2), before)
+                d, ids = self.cache[key]
+                if best is None or d[end] < best[0]:
+                    best = (d[end], int(q2), int(ids[end]))
+            if best is not None:
+                z = self.mover(best[2])
+                if max(math.dist(e, z) for e in ends) <= rho:
+                    return best[1], best[2]
+        return None
+
+    def edges(self, s: int, q: int, x: int, y: int):
+        """Responses `{target: (post, point)}` for the move `x -> y` at `s` (guard at `q`), or None."""
+        att = self.att
+        held = self.held(s, q, x) & self.held(s, q, y)
+        out = {}
+        for l, t in enumerate(att.lanes[s].targets):
+            if held[l]:
+                continue
+            got = self.answer(s, l, q, x, y)
+            if got is None:
+                return None
+            out[int(t)] = got
+        return out
+
+    def build(self, hub: tuple[int, int]) -> list[StrategyNode]:
+        att = self.att
+        for s in range(att.n):
+            self.visit(s, *hub)
+        current = None
+        while self.todo:
+            minus_round, (s, q, x) = heapq.heappop(self.todo)
+            if minus_round != current:
+                current, self.cache = minus_round, {}
+            here = np.vstack([self.mover(x), att.posts[q]])
+            rank = self.rank(s, q, x)
+            if rank == 0:
+                self.nodes[self.index[(s, q, x)]] = StrategyNode(s, here, 0, None, Responses())
+                continue
+            y, responses = longest_move(int(att.parent[s, q, x]), lambda z: int(att.parent[s, q, z]),
+                                        lambda z: z < att.N and self.rank(s, q, z) > 0,
+                                        lambda z: self.edges(s, q, x, z))
+            if responses is None:  # cannot happen: the neighbour move was valid when it was ranked
+                raise RuntimeError(f"pair grid strategy: state {(q, x)} at anchor {s} lost its move")
+            self.nodes[self.index[(s, q, x)]] = StrategyNode(
+                s, here, rank, self.visit(s, q, y),
+                Responses({t: self.visit(t, q2, z) for t, (q2, z) in responses.items()}))
+        return compact_ranks(self.nodes)
+
+
+def pair_grid_strategy(game: Game, *, h: float | None = None, tol: float = MARGIN_TOL, max_rounds: int = 64,
+                       posts=None, caps: Caps | None = None) -> GridStrategyResult:
+    """A two-pursuer hub strategy from the (mover, guard) attractor (module docstring), or why not.
+
+    `h`: the mover's cell side (distance units; default `PAIR_RELATIVE_H` of the layout diameter);
+    `posts` `(Q, 2)`: where the guard may stand (default `guard_posts(game)`); `tol` (relative to
+    the diameter): the least blocking margin and the reach slack. Not checked here.
+    """
+    if game.pursuers != 2:
+        raise InvalidInputError(f"the pair grid strategy is for 2 pursuers, got pursuers={game.pursuers}")
+    h = PAIR_RELATIVE_H * game.layout.scale if h is None else h
+    if not (isinstance(h, (int, float)) and math.isfinite(h) and h > 0):
+        raise InvalidInputError(f"h must be a finite number > 0 (distance), got {h!r}")
+    posts = guard_posts(game) if posts is None else np.asarray(posts, dtype=float)
+    if posts.ndim != 2 or posts.shape[1] != 2 or not len(posts) or not np.all(np.isfinite(posts)):
+        raise InvalidInputError(f"posts must be finite points (Q, 2), got shape {posts.shape}")
+    start = time.perf_counter()
+    att = _PairAttractor(game, float(h), tol, posts)
+    rounds = att.grow(max_rounds)
+    stats = {"pair grid points": att.N, "pair posts": att.Q, "pair rounds": rounds,
+             "pair ranked": int((att.rank >= 0).sum()), "pair grow seconds": time.perf_counter() - start}
+    hub = att.hub()
+    if hub is None:
+        return GridStrategyResult(False, f"no (mover, guard) pair (h = {h:.3g}, {att.Q} posts) wins at every anchor "
+                                  f"after {rounds} rounds", None, stats)
+    nodes = _PairExporter(att).build(hub)
+    stats.update({"pair nodes": len(nodes), "pair seconds": time.perf_counter() - start})
+    q, x = hub
+    strategy = Strategy(tuple(nodes), np.vstack([att.points[x], posts[q]]), caps or Caps(game.pursuer_speed))
+    return GridStrategyResult(True, f"pair grid hub: mover at {np.round(att.points[x], 4).tolist()}, guard at "
+                              f"{np.round(posts[q], 4).tolist()} (h = {h:.3g}, {att.Q} posts)", strategy, stats)
