@@ -8,9 +8,10 @@ about (1.2 / h)^2 points per anchor, and each round is a distance transform and 
 growth per anchor, so the cost grows as n / h^2 per round.
 
 `--pair`: the two-pursuer (mover, guard) attractor of `pair_grid_strategy` on seed 101 at
-k = 0.30, 0.28 and 0.26, on guard lattices of 12, 20 and 28 posts a side (and the anchors). Per
-round it runs `n Q` distance transforms and `n Q (n - 1)` minima over the posts a guard reaches,
-so with `Q = lattice^2` posts the cost grows as `lattice^4 N` (`N` mover points).
+k = 0.30, 0.27 and 0.24, on guard lattices of 12, 20, 28 and 36 posts a side (and the anchors).
+Per round it runs a distance transform per (anchor, post) that gained states and, per (anchor,
+post) whose answers changed, `n - 1` minima over the occupied posts a guard reaches: with
+`Q = lattice^2` posts at most `lattice^4 N` work a round (`N` mover points), and memory `n Q N`.
 """
 
 import argparse
@@ -28,9 +29,9 @@ def pair(repeat: int):
     pair_grid_strategy(kpdyn.Game(layout, 2, 0.4), posts=guard_posts(kpdyn.Game(layout, 2, 0.4), 4))  # compile
     print(f"{'k':>5s} {'lattice':>7s} {'posts':>5s} {'rounds':>6s} {'nodes':>6s} {'hub':>5s} {'pair s':>7s} "
           f"{'check s':>7s}")
-    for k in (0.30, 0.28, 0.26):
+    for k in (0.30, 0.27, 0.24):
         game = kpdyn.Game(layout, 2, k)
-        for lattice in (12, 20, 28):
+        for lattice in (12, 20, 28, 36):
             t, res = timed(lambda: pair_grid_strategy(game, posts=guard_posts(game, lattice)), repeat)
             tc, ok = (timed(lambda: check_strategy(game, res.strategy).ok, repeat) if res.success else (0.0, None))
             st = res.stats

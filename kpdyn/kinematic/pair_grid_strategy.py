@@ -28,7 +28,7 @@ import math
 import time
 
 import numpy as np
-from scipy import ndimage
+from scipy import ndimage, sparse
 
 from ..errors import InvalidInputError
 from ..game import Game
@@ -43,7 +43,7 @@ __all__ = ["pair_grid_strategy", "guard_posts", "PAIR_RELATIVE_H", "PAIR_POSTS",
 
 PAIR_RELATIVE_H = 4 * DEFAULT_RELATIVE_H  # the mover's cell side / layout diameter
 PAIR_POSTS = 12  # guard posts: a PAIR_POSTS x PAIR_POSTS lattice over the anchors' box, and the anchors
-PAIR_LATTICES = (12, 20)  # the lattices `search_grid_strategies` tries in turn (cost grows as lattice^4)
+PAIR_LATTICES = (12, 20, 28, 36)  # the lattices `search_grid_strategies` tries in turn (memory grows as lattice^2)
 
 
 def guard_posts(game: Game, lattice: int = PAIR_POSTS) -> np.ndarray:
@@ -73,7 +73,11 @@ class _PairAttractor:
         # per anchor and lane: for every post, the posts a guard there reaches in the pass
         self.neighbours = [[[np.flatnonzero(post_gap[q] <= rho) for q in range(self.Q)] for rho in self.reach[s]]
                            for s in range(self.n)]
-        self.csr = []  # the same lists per anchor for the kernel: pointers (L, Q + 1) into one index array
+        # the same lists as sparse matrices (post q reaches post q2) and, for the kernel, as pointers
+        # (L, Q + 1) into one index array per anchor
+        self.reaches = [[sparse.csr_matrix((post_gap <= rho).astype(np.int8)) for rho in self.reach[s]]
+                        for s in range(self.n)]
+        self.csr = []
         for s in range(self.n):
             sizes = np.array([[len(near) for near in lane] for lane in self.neighbours[s]], dtype=np.int64)
             ptr = np.concatenate([np.zeros((len(sizes), 1), np.int64), np.cumsum(sizes, axis=1)], axis=1)
@@ -112,8 +116,10 @@ class _PairAttractor:
         return np.where(use_cap, cap, d), np.where(use_cap, self.N + t, ids)
 
     def _update_distances(self, before: int, changed: np.ndarray) -> None:
-        """Refresh `self.dist (n, Q, N)`, the `nearest(t, q, before)` distances, on the rows `changed (n, Q)`."""
-        for t, q in zip(*np.nonzero(changed)):
+        """Refresh `self.dist (n, Q, N)`, the `nearest(t, q, before)` distances, on the rows `changed (n, Q)`,
+        and `self.occupied (n, Q)`: the rows with a ranked grid point (the others are the capture distance)."""
+        self.occupied |= (self.round >= 0).any(axis=2) & changed
+        for t, q in zip(*np.nonzero(changed & self.occupied)):
             self.dist[t, q] = self.nearest(int(t), int(q), before)[0]
 
     def grow(self, rounds: int) -> int:
@@ -121,6 +127,8 @@ class _PairAttractor:
         p = self.game.layout.anchors
         done = 0
         self.dist = np.empty((self.n, self.Q, self.N))
+        self.occupied = np.zeros((self.n, self.Q), dtype=bool)
+        cap = np.stack([np.hypot(*(self.points - p[t]).T) for t in range(self.n)])
         changed = np.ones((self.n, self.Q), dtype=bool)  # rows ranked anew in the last round
         for R in range(1, rounds + 1):
             if self.hub() is not None or R > np.iinfo(np.int16).max:
@@ -131,16 +139,15 @@ class _PairAttractor:
             added, top = 0, self.base
             for s in range(self.n):
                 ls = self.lanes[s]
-                cap_d = np.hypot(*(self.points - p[s]).T)
+                cap_d = cap[s]
                 targets, reach = ls.targets.astype(np.int64), np.asarray(self.reach[s], float)
                 slack = np.empty((len(ls), self.N))
-                for q in range(self.Q):
+                # the last round exhausted each row's moves: only rows whose answers changed can grow
+                stale = ~(sum(A @ was[t].astype(np.int32) for A, t in zip(self.reaches[s], targets)) > 0)
+                for q in np.flatnonzero(~stale & (self.rank[s] < 0).any(axis=1)):
                     rank = self.rank[s, q]
                     seeds = np.flatnonzero(rank < 0)
-                    # the last round exhausted this row's moves: only answers that changed can add to it
-                    if not len(seeds) or not any(was[t, self.neighbours[s][l][q]].any() for l, t in enumerate(targets)):
-                        continue
-                    answer_slack(dist, targets, reach, *self.csr[s], q, slack)
+                    answer_slack(dist, self.occupied, cap, targets, reach, *self.csr[s], q, slack)
                     before = rank < 0
                     added += grow_round(rank, self.parent[s, q], self.held[s][q], slack, self.base, self.ny, self.nx,
                                         self.h, self.delta, len(ls), seeds, cap_d[seeds], self.full[s], self.N + s)
