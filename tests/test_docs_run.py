@@ -124,6 +124,8 @@ NOT_RUN = {  # times on 2 shared cores
         "11 minutes on both cores (README)",
     "kpdyn critical-speed --layout regular:13 --pursuers 6 --tol 1e-3 --workers 2":
         "4-5 minutes on both cores (README)",
+    "kpdyn critical-speed --layout regular:5 --pursuers 2 --capture-radius 0.05 --tol 1e-3":
+        "19 minutes on one core, most of it the two-pursuer grid safe set (docs/win-regions.md)",
     "kpdyn sweep examples/study_pentagon_hexagon.toml": "1080 cells: hours on 2 cores (README, Studies)",
     "kpdyn sweep STUDY.toml --scheduler tcp://host:8786": "needs a running dask.distributed scheduler",
     "python examples/03_dynamic_speed_curve.py --out k_star.png":  # its --quick runs as the example test's

@@ -132,7 +132,7 @@ def test_pentagon_curve_is_monotone_and_converges_to_kinematic():
 
     The dynamic layer plays formation strategies only, so it converges to the kinematic bracket of
     the same class (`method="formations"`); the kinematic grid attractor with a guard may do better
-    (at r = 0.02 a guard and a grid walker win at 0.3012, where formations need 0.3091).
+    (at r = 0.02 a moving guard and a grid walker win at 0.2953, where formations need 0.3091).
     """
     from kpdyn.dynamic import critical_speed_curve
 
