@@ -49,11 +49,12 @@ def test_random_irregular_layouts_have_ordered_brackets(seed):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("seed,m", [(101, 1), (103, 1), (203, 2)])
+@pytest.mark.parametrize("seed,m", [(101, 1), (103, 1), (203, 2), (103, 2), (104, 2)])
 def test_random_layouts_of_issue_13_close_within_its_width(seed, m):
     """Issue 13's target width 0.05 on its random layouts (benchmarks/bench_random_layouts.py),
-    the high a checked hub strategy; 15-30 s each. Before the grid strategy these were 0.41, 0.46
-    and 0.30 wide."""
+    the high a checked hub strategy; 10-30 s each. Before the grid strategy these were 0.41, 0.46,
+    0.30, 0.53 and 0.13 wide; the last two, with two pursuers, need the moving guard (0.065 and
+    0.087 wide with a guard that stands still)."""
     import sys
     from pathlib import Path
     sys.path.insert(0, str(Path(__file__).parents[2] / "benchmarks"))
