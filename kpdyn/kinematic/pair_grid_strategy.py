@@ -70,20 +70,15 @@ class _PairAttractor:
             raise InvalidInputError(f"the pair grid strategy handles at most 64 anchors, got {self.n}")
         self.reach = [game.pursuer_speed * ls.lengths / game.evader_speed - self.delta for ls in self.lanes]
         post_gap = np.hypot(*(posts[:, None, :] - posts[None, :, :]).transpose(2, 0, 1))
-        # per anchor and lane: for every post, the posts a guard there reaches in the pass
-        self.neighbours = [[[np.flatnonzero(post_gap[q] <= rho) for q in range(self.Q)] for rho in self.reach[s]]
-                           for s in range(self.n)]
-        # the same lists as sparse matrices (post q reaches post q2) and, for the kernel, as pointers
-        # (L, Q + 1) into one index array per anchor
+        # per anchor and lane: which posts a guard at each post reaches in the pass, as sparse rows
+        # (row q lists them); the kernel reads the same rows, stacked, as pointers (L, Q + 1) into one index array
         self.reaches = [[sparse.csr_matrix((post_gap <= rho).astype(np.int8)) for rho in self.reach[s]]
                         for s in range(self.n)]
         self.csr = []
-        for s in range(self.n):
-            sizes = np.array([[len(near) for near in lane] for lane in self.neighbours[s]], dtype=np.int64)
-            ptr = np.concatenate([np.zeros((len(sizes), 1), np.int64), np.cumsum(sizes, axis=1)], axis=1)
-            ptr += np.concatenate([[0], np.cumsum(sizes.sum(axis=1))[:-1]])[:, None]
-            idx = np.concatenate([near for lane in self.neighbours[s] for near in lane]).astype(np.int64)
-            self.csr.append((ptr, idx))
+        for lanes in self.reaches:
+            offsets = np.cumsum([0] + [A.nnz for A in lanes[:-1]])
+            ptr = np.stack([A.indptr.astype(np.int64) + o for A, o in zip(lanes, offsets)])
+            self.csr.append((ptr, np.concatenate([A.indices for A in lanes]).astype(np.int64)))
         shape = (self.n, self.Q, self.N)
         self.rank = np.full(shape, -1, dtype=np.int64)
         self.parent = np.full(shape, -1, dtype=np.int64)
@@ -102,6 +97,11 @@ class _PairAttractor:
             self.rank[s][zero] = 0
             self.round[s][zero] = 0
         self.base = 1
+
+    def neighbours(self, s: int, l: int, q: int) -> np.ndarray:
+        """The posts a guard at post `q` reaches during the pass along lane `l` out of `s`."""
+        A = self.reaches[s][l]
+        return A.indices[A.indptr[q]:A.indptr[q + 1]]
 
     def nearest(self, t: int, q: int, before: int):
         """Distance from every mover point to the nearest state `(q, z)` at `t` ranked in a round
@@ -217,7 +217,7 @@ class _PairExporter:
         ends = [self.mover(x), self.mover(y)]  # the checker measures a response from both ends of the move
         for end in (x, y) if y < att.N else (x,):
             best = None
-            for q2 in att.neighbours[s][l][q]:
+            for q2 in att.neighbours(s, l, q):
                 key = (t, int(q2), before)
                 if key not in self.cache:
                     self.cache[key] = att.nearest(t, int(q2), before)
