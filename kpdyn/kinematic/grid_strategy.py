@@ -322,14 +322,21 @@ def with_idle_pursuers(strategy: Strategy, pursuers: int) -> Strategy:
     return Strategy(nodes, np.repeat(strategy.hub, pursuers, axis=0), strategy.caps, strategy.tolerates)
 
 
-def search_grid_strategies(game: Game, *, tol: float = MARGIN_TOL, max_rounds: int = 64) -> GridStrategyResult:
+def search_grid_strategies(game: Game, *, tol: float = MARGIN_TOL, max_rounds: int = 64,
+                           memory_limit: float | None = None) -> GridStrategyResult:
     """The first grid strategy found for `game`: one pursuer alone (the others, if any, wait at its
     hub), then with `m > 1` the others as guards at each set of `m - 1` anchors (at most
     `MAX_GUARD_SETS` sets, on a grid of twice the default cell side), then with `m = 2` the
     (mover, guard) attractor of `pair_grid_strategy`, whose guard changes post in its answers, on
     each lattice of `PAIR_LATTICES` in turn (a few seconds for six anchors on the first, 10-20 on
-    the second). `max_rounds`: rounds of passes of each attractor."""
-    from .pair_grid_strategy import PAIR_LATTICES, guard_posts, pair_grid_strategy  # it builds on this module
+    the second). `max_rounds`: rounds of passes of each attractor. A lattice whose attractor would
+    hold more than `memory_limit` bytes (default `MEMORY_LIMIT`, 4 GiB; `estimate_pair_bytes`) is
+    skipped, and the message says so."""
+    from .evader_verdict import MEMORY_LIMIT
+    from .pair_grid_strategy import (PAIR_LATTICES, estimate_pair_bytes, guard_posts,  # it builds on this module
+                                     pair_grid_strategy)
+
+    memory_limit = MEMORY_LIMIT if memory_limit is None else memory_limit
 
     one = Game(game.layout, 1, game.pursuer_speed, game.evader_speed, game.capture_radius, game.evader_waits)
     result = grid_strategy(one, tol=tol, max_rounds=max_rounds)
@@ -348,9 +355,17 @@ def search_grid_strategies(game: Game, *, tol: float = MARGIN_TOL, max_rounds: i
                                       {**guarded.stats, "guard sets tried": tried})
     message = result.message + f"; nor with guards at {tried} anchor set(s)"
     if m == 2:
+        pair, skipped = None, []
         for lattice in PAIR_LATTICES:
-            pair = pair_grid_strategy(game, tol=tol, max_rounds=max_rounds, posts=guard_posts(game, lattice))
+            posts = guard_posts(game, lattice)
+            need = estimate_pair_bytes(game, posts, tol=tol)
+            if need > memory_limit:
+                skipped.append(f"{lattice} x {lattice} posts skipped: about {need / 2**30:.2f} GiB over the "
+                               f"memory_limit of {memory_limit / 2**30:.2f} GiB")
+                continue
+            pair = pair_grid_strategy(game, tol=tol, max_rounds=max_rounds, posts=posts, memory_limit=memory_limit)
             if pair.success:
                 return GridStrategyResult(True, pair.message, pair.strategy, {**pair.stats, "guard sets tried": tried})
-        message += f"; nor with a moving guard ({pair.message})"
+        tried_pair = f"nor with a moving guard ({pair.message})" if pair is not None else "no moving guard tried"
+        message += "; " + "; ".join([tried_pair] + skipped)
     return GridStrategyResult(False, message, None, {**result.stats, "guard sets tried": tried})

@@ -35,11 +35,12 @@ from ..game import Game
 from ..numerics import MARGIN_TOL
 from ._grid_strategy_kernels import grow_round
 from ._pair_grid_kernels import answer_slack
+from .evader_verdict import MEMORY_LIMIT
 from .grid_strategy import DEFAULT_RELATIVE_H, GridStrategyResult, compact_ranks, grid_points, longest_move
 from .regions import lane_set, margins
 from .strategy import Caps, Responses, Strategy, StrategyNode
 
-__all__ = ["pair_grid_strategy", "guard_posts", "PAIR_RELATIVE_H", "PAIR_POSTS", "PAIR_LATTICES"]
+__all__ = ["pair_grid_strategy", "guard_posts", "estimate_pair_bytes", "PAIR_RELATIVE_H", "PAIR_POSTS", "PAIR_LATTICES"]
 
 PAIR_RELATIVE_H = 4 * DEFAULT_RELATIVE_H  # the mover's cell side / layout diameter
 PAIR_POSTS = 12  # guard posts: a PAIR_POSTS x PAIR_POSTS lattice over the anchors' box, and the anchors
@@ -55,6 +56,32 @@ def guard_posts(game: Game, lattice: int = PAIR_POSTS) -> np.ndarray:
     return np.vstack([grid, p])
 
 
+# bytes per state (anchor, post, mover point): rank and parent (int64), round (int16), the answer
+# distances (float64), the held lanes (int64), and 6 for the exporter's per-round distance cache
+STATE_BYTES = 40
+REACH_BYTES = 13  # per (anchor, lane, post, reached post): int8 data, int32 index, int64 kernel index
+
+
+def _reach_radii(game: Game, tol: float) -> list[np.ndarray]:
+    """Per anchor, per lane: how far a guard moves during the pass, less the slack (distance)."""
+    delta = tol * game.layout.scale
+    return [game.pursuer_speed * lane_set(game, game.layout.lanes_from(s)).lengths / game.evader_speed - delta
+            for s in range(game.layout.n)]
+
+
+def estimate_pair_bytes(game: Game, posts, *, h: float | None = None, tol: float = MARGIN_TOL) -> int:
+    """Bytes the (mover, guard) attractor of `pair_grid_strategy` holds for `posts (Q, 2)`: `STATE_BYTES`
+    per state, `n Q N` states (`N` mover grid points of side `h`, distance), and `REACH_BYTES` per pair of
+    posts within a pass's reach. The peak growth of resident memory measured on six and seven anchors
+    (lattices 20-36) was 9-21 % below it."""
+    posts = np.asarray(posts, dtype=float)
+    h = PAIR_RELATIVE_H * game.layout.scale if h is None else h
+    N = len(grid_points(game.layout, h)[0])
+    gap = np.hypot(*(posts[:, None, :] - posts[None, :, :]).transpose(2, 0, 1))
+    reached = sum(int(np.count_nonzero(gap <= rho)) for radii in _reach_radii(game, tol) for rho in radii)
+    return STATE_BYTES * game.layout.n * len(posts) * N + REACH_BYTES * reached
+
+
 class _PairAttractor:
     """Ranks `(n, Q, N)` of (guard post, mover point) per anchor; mover capture at anchor `s` is id `N + s`."""
 
@@ -68,7 +95,7 @@ class _PairAttractor:
         self.lanes = [lane_set(game, layout.lanes_from(s)) for s in range(self.n)]
         if max(len(ls) for ls in self.lanes) > 63:
             raise InvalidInputError(f"the pair grid strategy handles at most 64 anchors, got {self.n}")
-        self.reach = [game.pursuer_speed * ls.lengths / game.evader_speed - self.delta for ls in self.lanes]
+        self.reach = _reach_radii(game, tol)
         post_gap = np.hypot(*(posts[:, None, :] - posts[None, :, :]).transpose(2, 0, 1))
         # per anchor and lane: which posts a guard at each post reaches in the pass, as sparse rows
         # (row q lists them); the kernel reads the same rows, stacked, as pointers (L, Q + 1) into one index array
@@ -270,12 +297,13 @@ class _PairExporter:
 
 
 def pair_grid_strategy(game: Game, *, h: float | None = None, tol: float = MARGIN_TOL, max_rounds: int = 64,
-                       posts=None, caps: Caps | None = None) -> GridStrategyResult:
+                       posts=None, caps: Caps | None = None, memory_limit: float = MEMORY_LIMIT) -> GridStrategyResult:
     """A two-pursuer hub strategy from the (mover, guard) attractor (module docstring), or why not.
 
     `h`: the mover's cell side (distance units; default `PAIR_RELATIVE_H` of the layout diameter);
     `posts` `(Q, 2)`: where the guard may stand (default `guard_posts(game)`); `tol` (relative to
-    the diameter): the least blocking margin and the reach slack. Not checked here.
+    the diameter): the least blocking margin and the reach slack. An attractor whose
+    `estimate_pair_bytes` exceeds `memory_limit` (bytes) is refused before any work. Not checked here.
     """
     if game.pursuers != 2:
         raise InvalidInputError(f"the pair grid strategy is for 2 pursuers, got pursuers={game.pursuers}")
@@ -285,6 +313,13 @@ def pair_grid_strategy(game: Game, *, h: float | None = None, tol: float = MARGI
     posts = guard_posts(game) if posts is None else np.asarray(posts, dtype=float)
     if posts.ndim != 2 or posts.shape[1] != 2 or not len(posts) or not np.all(np.isfinite(posts)):
         raise InvalidInputError(f"posts must be finite points (Q, 2), got shape {posts.shape}")
+    if not (isinstance(memory_limit, (int, float)) and memory_limit > 0):
+        raise InvalidInputError(f"memory_limit must be a number of bytes > 0, got {memory_limit!r}")
+    need = estimate_pair_bytes(game, posts, h=float(h), tol=tol)
+    if need > memory_limit:
+        raise InvalidInputError(f"the pair grid strategy with {len(posts)} posts and h = {h:.3g} needs about "
+                                f"{need / 2**30:.2f} GiB (memory_limit {memory_limit / 2**30:.2f} GiB); "
+                                f"use fewer posts or a larger h")
     start = time.perf_counter()
     att = _PairAttractor(game, float(h), tol, posts)
     rounds = att.grow(max_rounds)

@@ -11,7 +11,8 @@ import kpdyn
 from kpdyn.errors import InvalidInputError
 from kpdyn.kinematic.checker import check_strategy
 from kpdyn.kinematic.grid_strategy import _Attractor, search_grid_strategies
-from kpdyn.kinematic.pair_grid_strategy import _PairAttractor, guard_posts, pair_grid_strategy
+from kpdyn.kinematic.pair_grid_strategy import (PAIR_LATTICES, PAIR_RELATIVE_H, _PairAttractor, estimate_pair_bytes,
+                                               guard_posts, pair_grid_strategy)
 from kpdyn.kinematic.strategy import Caps
 from kpdyn.numerics import MARGIN_TOL
 from kpdyn.simulate import AdversarialEvader, simulate
@@ -113,3 +114,40 @@ def test_bad_input_is_named():
 def test_search_reports_why_when_no_pair_wins():
     result = search_grid_strategies(kpdyn.Game(SEED_101, 2, 0.22))
     assert not result.success and "nor with a moving guard" in result.message
+
+
+def _held_bytes(att) -> int:
+    """What the attractor's arrays and reach rows hold, after a round of growth (bytes)."""
+    arrays = [att.rank, att.parent, att.round, att.dist, *att.held]
+    rows = [x for lanes in att.reaches for A in lanes for x in (A.data, A.indices, A.indptr)]
+    kernel = [x for ptr_idx in att.csr for x in ptr_idx]
+    return sum(x.nbytes for x in arrays + rows + kernel)
+
+
+@pytest.mark.parametrize("lattice, k", [(6, 0.25), (12, 0.30)])
+def test_the_memory_estimate_bounds_what_the_attractor_holds(lattice, k):
+    # the estimate counts every array of the attractor; it may exceed them by the exporter's cache
+    # (6 of 40 bytes a state) and the index pointers, never fall short
+    game = kpdyn.Game(SEED_101, 2, k)
+    posts = guard_posts(game, lattice)
+    att = _PairAttractor(game, PAIR_RELATIVE_H * SEED_101.scale, MARGIN_TOL, posts)
+    att.grow(1)
+    held, estimate = _held_bytes(att), estimate_pair_bytes(game, posts)
+    assert held <= estimate <= 1.25 * held
+    # and it grows as the posts squared: 4 times the states, at least 4 times the bytes
+    assert estimate_pair_bytes(game, guard_posts(game, 2 * lattice)) > 3.5 * estimate
+
+
+def test_an_attractor_over_the_memory_limit_is_refused_and_search_skips_it():
+    game = kpdyn.Game(SEED_101, 2, 0.27)  # 12 posts a side find no hub at 0.27; 28 do (benchmarks)
+    need = estimate_pair_bytes(game, guard_posts(game, 12))
+    with pytest.raises(InvalidInputError, match=r"needs about .* GiB \(memory_limit"):
+        pair_grid_strategy(game, posts=guard_posts(game, 12), memory_limit=need / 2)
+    # a limit between the 12 and 20 lattices: only 12 runs, the others are named as skipped
+    result = search_grid_strategies(game, memory_limit=1.5 * need)
+    assert not result.success
+    for lattice in PAIR_LATTICES[1:]:
+        assert f"{lattice} x {lattice} posts skipped" in result.message
+    assert "nor with a moving guard (no (mover, guard) pair" in result.message
+    with pytest.raises(InvalidInputError, match="memory_limit must be"):
+        pair_grid_strategy(game, memory_limit=0)
