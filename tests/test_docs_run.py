@@ -104,7 +104,7 @@ SLOW = {  # run as written, in the slow suite only
     "--plot tri.png",  # about a minute with the position-velocity grid
     "kpdyn sweep examples/study_regions.toml",  # two traces, about 2 minutes
     "kpdyn regions --layout regular:5 --pursuers 2 --capture-radius 0.05 --accelerations "
-    "0.25,0.5,1,2,5,10,20,50,100,1000 --evader none --max-rows 10 --out pent.nc --plot pent.png",  # 65 probes, about 7 minutes
+    "0.25,0.5,1,2,5,10,20,50,100,1000 --evader none --max-rows 10 --out pent.nc --plot pent.png",  # 57 probes, about 11 minutes
 }
 NOT_RUN = {  # times on 2 shared cores
     "python examples/06_play_sweep_certificates.py pent.certificates --depth 3 --samples 4":

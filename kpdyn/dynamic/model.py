@@ -60,6 +60,12 @@ def _shrunk(ls: LaneSet, by: float) -> LaneSet:
                    np.asarray(ls.capture_radius, float) - by)
 
 
+# posts a side of the moving guard's lattices in the dynamic game (kpdyn.kinematic.pair_grid_strategy):
+# the two coarser of the kinematic four; on the pentagon with two pursuers the finer two took 45 s of
+# the 51 of a failing probe (k = 0.236, a = 100), and a trace makes many such probes
+PAIR_LATTICES = (12, 20)
+
+
 class DynamicModel:
     """`lanes`, `reach` and `closes_in` of the synthesis for acceleration-bounded pursuers, optionally
     jerk-limited (see module doc).
@@ -68,11 +74,15 @@ class DynamicModel:
     `caps` records it, with the game's speed and the acceleration, on the strategy.
     `tolerates` (a `Tolerances`): a reaction delay adds to every braking delay, a position error
     is taken off every margin and every reach, and off the capture radius of a close-in.
+    `grid_strategies`: whether the synthesis may fall back on the grid strategies
+    (`kpdyn.kinematic.grid_strategy.search_grid_strategies`), played in these regions and reaches,
+    the moving guard on `pair_lattices`.
     """
 
     def __init__(self, game: Game, limits: Limits, creep: float | None = None,
-                 tolerates: Tolerances = Tolerances()):
+                 tolerates: Tolerances = Tolerances(), grid_strategies: bool = True):
         self.game, self.limits, self.tolerates = game, limits, tolerates
+        self.grid_strategies, self.pair_lattices = bool(grid_strategies), PAIR_LATTICES
         v = game.pursuer_speed
         self.motion = model_for(v, limits)
         u = v if creep is None else min(creep, v)
@@ -94,6 +104,16 @@ class DynamicModel:
 
     def reach(self, s: int) -> np.ndarray:
         return self._reach[s]
+
+    def walk_held(self, s: int, points: np.ndarray, delta: float) -> np.ndarray:
+        """`(N, L)`: which lanes out of `s` a pursuer at each of `points` holds at both ends of its
+        close-in walk, in the convex inner regions (margin `>= delta`), so all along it; none if
+        the capture radius is not above twice the position error (see `closes_in`)."""
+        ls = self._lanes[s]
+        points = np.asarray(points, float).reshape(-1, 2)
+        if self.game.capture_radius <= 2 * self.offset:
+            return np.zeros((len(points), len(ls)), dtype=bool)
+        return (margins(ls, points) >= delta) & (margins(ls, walk_points(self.game, s, points)) >= delta)
 
     def closes_in(self, s: int, x: np.ndarray, delta: float) -> bool:
         eps = self.offset

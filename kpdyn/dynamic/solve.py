@@ -63,10 +63,10 @@ def _creep(creep) -> float | None:
 
 def _solve_at(game: Game, limits: Limits, method: str, tol: float, max_rounds: int, evader: str, h,
               progress=None, creep: float | None = CREEP, tolerates: Tolerances = Tolerances(),
-              keep_partial: bool = True) -> Solution:
+              keep_partial: bool = True, grid_strategies: bool = True) -> Solution:
     t0 = time.perf_counter()
     plan = _euclidean(limits)
-    model = DynamicModel(game, plan, creep_speed(game, plan, creep), tolerates)
+    model = DynamicModel(game, plan, creep_speed(game, plan, creep), tolerates, grid_strategies)
     lanes = model.all_lanes
     seconds = time.perf_counter() - t0
     if progress is not None:
@@ -161,8 +161,9 @@ def solve(game: Game, limits: Limits, *, method: str = "general", tol: float = M
     for fraction in ladder:
         cruise = game.with_speed(game.pursuer_speed * fraction)
         # only the first rung's partial strategy is reported, so only it is exported and checked
+        # the kinematic grid strategies are tried at full speed only (their slack shrinks with v^2 / a)
         sol = _solve_at(cruise, limits, method, tol, max_rounds, evader if fraction == 1.0 else "none", h, report,
-                        creep, tolerates, keep_partial and first is None)
+                        creep, tolerates, keep_partial and first is None, grid_strategies=first is None)
         _rung_timings(timings, fraction, sol)
         first = first or sol
         if sol.outcome == Outcome.EVADER or (sol.outcome == Outcome.PURSUERS and fraction == 1.0):

@@ -69,24 +69,51 @@ def grid_points(layout, h: float) -> tuple[np.ndarray, int, int]:
     return np.stack(np.meshgrid(gx, gy), -1).reshape(-1, 2), ny, nx
 
 
-class _Attractor:
-    """Ranked grid points per anchor; the capture point of anchor `s` has id `N + s`."""
+def lanes_and_reach(game: Game, tol: float, model=None) -> tuple[list, list[np.ndarray]]:
+    """Per anchor: the lanes' regions and how far a pursuer moves during each pass, less the slack
+    `tol` (relative to the diameter). Kinematic (`v T`) unless `model` gives them (`model.lanes(s)`,
+    `model.reach(s)`, e.g. the dynamic layer's inner regions and rest-to-rest reaches)."""
+    n, delta = game.layout.n, tol * game.layout.scale
+    if model is None:
+        lanes = [lane_set(game, game.layout.lanes_from(s)) for s in range(n)]
+        return lanes, [game.pursuer_speed * ls.lengths / game.evader_speed - delta for ls in lanes]
+    return [model.lanes(s) for s in range(n)], [np.asarray(model.reach(s), float) - delta for s in range(n)]
 
-    def __init__(self, game: Game, h: float, tol: float, guards: np.ndarray):
+
+def walk_bits(game: Game, s: int, points: np.ndarray, lanes, delta: float, model=None) -> np.ndarray:
+    """Per point, the bit mask of the lanes out of `s` a pursuer there holds all along a close-in
+    walk: kinematically those it holds where it stands (the margins are concave up to the anchor);
+    with a `model`, those its `walk_held` proves (both ends of the walk in its convex regions)."""
+    bits = np.int64(1) << np.arange(len(lanes), dtype=np.int64)
+    held = margins(lanes, points) >= delta if model is None else model.walk_held(s, points, delta)
+    return (held * bits).sum(axis=1).astype(np.int64)
+
+
+def capture_radius(game: Game, model=None) -> float:
+    """Within this distance of the anchor a pursuer captures the resting ball (less the model's
+    position error)."""
+    return game.capture_radius - (0.0 if model is None else model.offset)
+
+
+class _Attractor:
+    """Ranked grid points per anchor; the capture point of anchor `s` has id `N + s`. With a
+    `model`, a point closes in (rank 0) only if `walk_bits` holds every lane, and no other move
+    ends in capture (the dynamic checker lets no lane be answered on a close-in walk)."""
+
+    def __init__(self, game: Game, h: float, tol: float, guards: np.ndarray, model=None):
         layout = game.layout
         self.game, self.h, self.n = game, h, layout.n
         p = layout.anchors
         self.points, self.ny, self.nx = grid_points(layout, h)
         self.N = len(self.points)
-        self.guards = guards
+        self.guards, self.model = guards, model
         self.delta = tol * layout.scale
-        self.lanes = [lane_set(game, layout.lanes_from(s)) for s in range(self.n)]
-        self.reach = [game.pursuer_speed * ls.lengths / game.evader_speed - self.delta for ls in self.lanes]
+        self.lanes, self.reach = lanes_and_reach(game, tol, model)
         self.held, self.capture_held, self.guarded = [], [], []
         self.rank = np.full((self.n, self.N), -1, dtype=np.int64)
         self.parent = np.full((self.n, self.N), -1, dtype=np.int64)
         self.round = np.full((self.n, self.N), -1, dtype=np.int64)
-        r = game.capture_radius
+        r = capture_radius(game, model)
         for s in range(self.n):
             L = len(self.lanes[s])
             if L > 63:
@@ -100,7 +127,10 @@ class _Attractor:
             self.capture_held.append(np.int64(bits.sum()))  # a move ending in capture holds what its start holds
             dist = np.hypot(*(self.points - p[s]).T)
             caught = bool(len(guards)) and np.hypot(*(guards - p[s]).T).min() <= r
-            zero = (held == bits.sum()) | (dist <= r * (1 - 1e-9)) | caught
+            walk = walk_bits(game, s, self.points, self.lanes[s], self.delta, model)
+            if len(guards):
+                walk = walk | np.bitwise_or.reduce(walk_bits(game, s, guards, self.lanes[s], self.delta, model))
+            zero = (walk == bits.sum()) | (dist <= r * (1 - 1e-9)) | caught
             self.rank[s, zero] = 0
             self.round[s, zero] = 0
         self.nearest = []  # per round: (n, N) id of the nearest earlier node at each anchor
@@ -138,7 +168,8 @@ class _Attractor:
                 ls = self.lanes[s]
                 slack = np.ascontiguousarray(self.reach[s][:, None] - dist[ls.targets])
                 cap_d = np.hypot(*(self.points - p[s]).T)
-                seeds = np.flatnonzero(self.rank[s] < 0)  # any point may walk straight in to capture
+                # any point may walk straight in to capture (kinematic model only)
+                seeds = np.flatnonzero(self.rank[s] < 0) if self.model is None else np.zeros(0, np.int64)
                 before = self.rank[s].copy()
                 added += grow_round(self.rank[s], self.parent[s], self.held[s], slack, base, self.ny, self.nx, self.h,
                                     self.delta, len(ls), seeds, cap_d[seeds], self.capture_held[s], self.N + s)
@@ -273,15 +304,16 @@ def compact_ranks(nodes: list[StrategyNode]) -> list[StrategyNode]:
 
 
 def grid_strategy(game: Game, *, h: float | None = None, tol: float = MARGIN_TOL, max_rounds: int = 64,
-                  caps: Caps | None = None, guards=None) -> GridStrategyResult:
+                  caps: Caps | None = None, guards=None, model=None) -> GridStrategyResult:
     """A hub strategy from the grid attractor (see the module docstring), or why not.
 
     One pursuer moves; with `m > 1` the other `m - 1` stand still at `guards` (`(m - 1, 2)`,
     distance units) all game long, holding every lane whose region holds them (a guard at an
     anchor holds every lane into it). `h`: cell side (distance units; default
     `DEFAULT_RELATIVE_H` of the layout diameter); `tol` (relative to the diameter): the least
-    blocking margin and the reach slack; `max_rounds`: rounds of passes. The strategy is not
-    checked here (`solve` checks it).
+    blocking margin and the reach slack; `max_rounds`: rounds of passes; `model`: regions and
+    reaches other than the kinematic ones (`lanes_and_reach`). The strategy is not checked here
+    (`solve` checks it).
     """
     m = game.pursuers
     guards = np.zeros((0, 2)) if guards is None else np.asarray(guards, dtype=float)
@@ -292,7 +324,7 @@ def grid_strategy(game: Game, *, h: float | None = None, tol: float = MARGIN_TOL
     if not (isinstance(h, (int, float)) and math.isfinite(h) and h > 0):
         raise InvalidInputError(f"h must be a finite number > 0 (distance), got {h!r}")
     start = time.perf_counter()
-    att = _Attractor(game, float(h), tol, guards)
+    att = _Attractor(game, float(h), tol, guards, model)
     rounds = att.grow(max_rounds)
     stats = {"grid points": att.N, "rounds": rounds, "ranked": int((att.rank >= 0).sum()),
              "grow seconds": time.perf_counter() - start}
@@ -323,7 +355,7 @@ def with_idle_pursuers(strategy: Strategy, pursuers: int) -> Strategy:
 
 
 def search_grid_strategies(game: Game, *, tol: float = MARGIN_TOL, max_rounds: int = 64,
-                           memory_limit: float | None = None) -> GridStrategyResult:
+                           memory_limit: float | None = None, model=None, lattices=None) -> GridStrategyResult:
     """The first grid strategy found for `game`: one pursuer alone (the others, if any, wait at its
     hub), then with `m > 1` the others as guards at each set of `m - 1` anchors (at most
     `MAX_GUARD_SETS` sets, on a grid of twice the default cell side), then with `m = 2` the
@@ -331,7 +363,9 @@ def search_grid_strategies(game: Game, *, tol: float = MARGIN_TOL, max_rounds: i
     each lattice of `PAIR_LATTICES` in turn (a few seconds for six anchors on the first, 10-20 on
     the second). `max_rounds`: rounds of passes of each attractor. A lattice whose attractor would
     hold more than `memory_limit` bytes (default `MEMORY_LIMIT`, 4 GiB; `estimate_pair_bytes`) is
-    skipped, and the message says so."""
+    skipped, and the message says so. `model`: regions and reaches other than the kinematic
+    ones, for every attractor (`lanes_and_reach`); `lattices`: posts a side of the moving guard's
+    lattices, in turn (default `PAIR_LATTICES`)."""
     from .evader_verdict import MEMORY_LIMIT
     from .pair_grid_strategy import (PAIR_LATTICES, estimate_pair_bytes, guard_posts,  # it builds on this module
                                      pair_grid_strategy)
@@ -339,7 +373,7 @@ def search_grid_strategies(game: Game, *, tol: float = MARGIN_TOL, max_rounds: i
     memory_limit = MEMORY_LIMIT if memory_limit is None else memory_limit
 
     one = Game(game.layout, 1, game.pursuer_speed, game.evader_speed, game.capture_radius, game.evader_waits)
-    result = grid_strategy(one, tol=tol, max_rounds=max_rounds)
+    result = grid_strategy(one, tol=tol, max_rounds=max_rounds, model=model)
     m = game.pursuers
     if result.success or m == 1:
         strategy = with_idle_pursuers(result.strategy, m) if result.success and m > 1 else result.strategy
@@ -349,21 +383,22 @@ def search_grid_strategies(game: Game, *, tol: float = MARGIN_TOL, max_rounds: i
     for c in itertools.islice(itertools.combinations(range(game.layout.n), m - 1), MAX_GUARD_SETS):
         tried += 1
         guarded = grid_strategy(game, tol=tol, guards=p[list(c)], h=2 * DEFAULT_RELATIVE_H * scale,
-                                max_rounds=max_rounds)
+                                max_rounds=max_rounds, model=model)
         if guarded.success:
             return GridStrategyResult(True, guarded.message, guarded.strategy,
                                       {**guarded.stats, "guard sets tried": tried})
     message = result.message + f"; nor with guards at {tried} anchor set(s)"
     if m == 2:
         pair, skipped = None, []
-        for lattice in PAIR_LATTICES:
+        for lattice in PAIR_LATTICES if lattices is None else lattices:
             posts = guard_posts(game, lattice)
-            need = estimate_pair_bytes(game, posts, tol=tol)
+            need = estimate_pair_bytes(game, posts, tol=tol, model=model)
             if need > memory_limit:
                 skipped.append(f"{lattice} x {lattice} posts skipped: about {need / 2**30:.2f} GiB over the "
                                f"memory_limit of {memory_limit / 2**30:.2f} GiB")
                 continue
-            pair = pair_grid_strategy(game, tol=tol, max_rounds=max_rounds, posts=posts, memory_limit=memory_limit)
+            pair = pair_grid_strategy(game, tol=tol, max_rounds=max_rounds, posts=posts, memory_limit=memory_limit,
+                                      model=model)
             if pair.success:
                 return GridStrategyResult(True, pair.message, pair.strategy, {**pair.stats, "guard sets tried": tried})
         tried_pair = f"nor with a moving guard ({pair.message})" if pair is not None else "no moving guard tried"

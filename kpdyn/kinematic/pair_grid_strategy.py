@@ -36,8 +36,9 @@ from ..numerics import MARGIN_TOL
 from ._grid_strategy_kernels import grow_round
 from ._pair_grid_kernels import answer_slack
 from .evader_verdict import MEMORY_LIMIT
-from .grid_strategy import DEFAULT_RELATIVE_H, GridStrategyResult, compact_ranks, grid_points, longest_move
-from .regions import lane_set, margins
+from .grid_strategy import (DEFAULT_RELATIVE_H, GridStrategyResult, capture_radius, compact_ranks, grid_points,
+                            lanes_and_reach, longest_move, walk_bits)
+from .regions import margins
 from .strategy import Caps, Responses, Strategy, StrategyNode
 
 __all__ = ["pair_grid_strategy", "guard_posts", "estimate_pair_bytes", "PAIR_RELATIVE_H", "PAIR_POSTS", "PAIR_LATTICES"]
@@ -62,14 +63,7 @@ STATE_BYTES = 40
 REACH_BYTES = 13  # per (anchor, lane, post, reached post): int8 data, int32 index, int64 kernel index
 
 
-def _reach_radii(game: Game, tol: float) -> list[np.ndarray]:
-    """Per anchor, per lane: how far a guard moves during the pass, less the slack (distance)."""
-    delta = tol * game.layout.scale
-    return [game.pursuer_speed * lane_set(game, game.layout.lanes_from(s)).lengths / game.evader_speed - delta
-            for s in range(game.layout.n)]
-
-
-def estimate_pair_bytes(game: Game, posts, *, h: float | None = None, tol: float = MARGIN_TOL) -> int:
+def estimate_pair_bytes(game: Game, posts, *, h: float | None = None, tol: float = MARGIN_TOL, model=None) -> int:
     """Bytes the (mover, guard) attractor of `pair_grid_strategy` holds for `posts (Q, 2)`: `STATE_BYTES`
     per state, `n Q N` states (`N` mover grid points of side `h`, distance), and `REACH_BYTES` per pair of
     posts within a pass's reach. The peak growth of resident memory measured on six and seven anchors
@@ -78,24 +72,23 @@ def estimate_pair_bytes(game: Game, posts, *, h: float | None = None, tol: float
     h = PAIR_RELATIVE_H * game.layout.scale if h is None else h
     N = len(grid_points(game.layout, h)[0])
     gap = np.hypot(*(posts[:, None, :] - posts[None, :, :]).transpose(2, 0, 1))
-    reached = sum(int(np.count_nonzero(gap <= rho)) for radii in _reach_radii(game, tol) for rho in radii)
+    reached = sum(int(np.count_nonzero(gap <= rho)) for radii in lanes_and_reach(game, tol, model)[1] for rho in radii)
     return STATE_BYTES * game.layout.n * len(posts) * N + REACH_BYTES * reached
 
 
 class _PairAttractor:
     """Ranks `(n, Q, N)` of (guard post, mover point) per anchor; mover capture at anchor `s` is id `N + s`."""
 
-    def __init__(self, game: Game, h: float, tol: float, posts: np.ndarray):
+    def __init__(self, game: Game, h: float, tol: float, posts: np.ndarray, model=None):
         layout = game.layout
-        self.game, self.h, self.n = game, h, layout.n
+        self.game, self.h, self.n, self.model = game, h, layout.n, model
         self.points, self.ny, self.nx = grid_points(layout, h)
         self.N, self.posts, self.Q = len(self.points), posts, len(posts)
         self.delta = tol * layout.scale
-        p, r = layout.anchors, game.capture_radius
-        self.lanes = [lane_set(game, layout.lanes_from(s)) for s in range(self.n)]
+        p, r = layout.anchors, capture_radius(game, model)
+        self.lanes, self.reach = lanes_and_reach(game, tol, model)
         if max(len(ls) for ls in self.lanes) > 63:
             raise InvalidInputError(f"the pair grid strategy handles at most 64 anchors, got {self.n}")
-        self.reach = _reach_radii(game, tol)
         post_gap = np.hypot(*(posts[:, None, :] - posts[None, :, :]).transpose(2, 0, 1))
         # per anchor and lane: which posts a guard at each post reaches in the pass, as sparse rows
         # (row q lists them); the kernel reads the same rows, stacked, as pointers (L, Q + 1) into one index array
@@ -120,7 +113,9 @@ class _PairAttractor:
             self.full.append(np.int64(bits.sum()))
             caught = np.hypot(*(self.points - p[s]).T) <= r * (1 - 1e-9)
             guard_caught = np.hypot(*(posts - p[s]).T) <= r
-            zero = (held == bits.sum()) | caught[None, :] | guard_caught[:, None]
+            walk = walk_bits(game, s, self.points, self.lanes[s], self.delta, model)[None, :] \
+                | walk_bits(game, s, posts, self.lanes[s], self.delta, model)[:, None]  # (Q, N)
+            zero = (walk == bits.sum()) | caught[None, :] | guard_caught[:, None]
             self.rank[s][zero] = 0
             self.round[s][zero] = 0
         self.base = 1
@@ -157,6 +152,7 @@ class _PairAttractor:
         self.occupied = np.zeros((self.n, self.Q), dtype=bool)
         cap = np.stack([np.hypot(*(self.points - p[t]).T) for t in range(self.n)])
         changed = np.ones((self.n, self.Q), dtype=bool)  # rows ranked anew in the last round
+        no_seeds = np.zeros(0, np.int64)
         for R in range(1, rounds + 1):
             if self.hub() is not None or R > np.iinfo(np.int16).max:
                 break
@@ -173,7 +169,7 @@ class _PairAttractor:
                 stale = ~(sum(A @ was[t].astype(np.int32) for A, t in zip(self.reaches[s], targets)) > 0)
                 for q in np.flatnonzero(~stale & (self.rank[s] < 0).any(axis=1)):
                     rank = self.rank[s, q]
-                    seeds = np.flatnonzero(rank < 0)
+                    seeds = np.flatnonzero(rank < 0) if self.model is None else no_seeds  # walks in: kinematic only
                     answer_slack(dist, self.occupied, cap, targets, reach, *self.csr[s], q, slack)
                     before = rank < 0
                     added += grow_round(rank, self.parent[s, q], self.held[s][q], slack, self.base, self.ny, self.nx,
@@ -297,12 +293,14 @@ class _PairExporter:
 
 
 def pair_grid_strategy(game: Game, *, h: float | None = None, tol: float = MARGIN_TOL, max_rounds: int = 64,
-                       posts=None, caps: Caps | None = None, memory_limit: float = MEMORY_LIMIT) -> GridStrategyResult:
+                       posts=None, caps: Caps | None = None, memory_limit: float = MEMORY_LIMIT,
+                       model=None) -> GridStrategyResult:
     """A two-pursuer hub strategy from the (mover, guard) attractor (module docstring), or why not.
 
     `h`: the mover's cell side (distance units; default `PAIR_RELATIVE_H` of the layout diameter);
     `posts` `(Q, 2)`: where the guard may stand (default `guard_posts(game)`); `tol` (relative to
-    the diameter): the least blocking margin and the reach slack. An attractor whose
+    the diameter): the least blocking margin and the reach slack; `model`: regions and reaches other
+    than the kinematic ones (`grid_strategy.lanes_and_reach`). An attractor whose
     `estimate_pair_bytes` exceeds `memory_limit` (bytes) is refused before any work. Not checked here.
     """
     if game.pursuers != 2:
@@ -315,13 +313,13 @@ def pair_grid_strategy(game: Game, *, h: float | None = None, tol: float = MARGI
         raise InvalidInputError(f"posts must be finite points (Q, 2), got shape {posts.shape}")
     if not (isinstance(memory_limit, (int, float)) and memory_limit > 0):
         raise InvalidInputError(f"memory_limit must be a number of bytes > 0, got {memory_limit!r}")
-    need = estimate_pair_bytes(game, posts, h=float(h), tol=tol)
+    need = estimate_pair_bytes(game, posts, h=float(h), tol=tol, model=model)
     if need > memory_limit:
         raise InvalidInputError(f"the pair grid strategy with {len(posts)} posts and h = {h:.3g} needs about "
                                 f"{need / 2**30:.2f} GiB (memory_limit {memory_limit / 2**30:.2f} GiB); "
                                 f"use fewer posts or a larger h")
     start = time.perf_counter()
-    att = _PairAttractor(game, float(h), tol, posts)
+    att = _PairAttractor(game, float(h), tol, posts, model)
     rounds = att.grow(max_rounds)
     stats = {"pair grid points": att.N, "pair posts": att.Q, "pair rounds": rounds,
              "pair ranked": int((att.rank >= 0).sum()), "pair grow seconds": time.perf_counter() - start}

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 
 from ..errors import InvalidInputError
@@ -320,10 +320,14 @@ def _pursuer_side(game, method, tol, max_rounds, lanes, model, checker, limits, 
                               "line searches": syn.line_searches})
         stats["projected targets"] = len(extra)
     grid = None
-    if syn.hub is None and model is None and method == "general":
+    # a model plays the grid strategies in its own regions and reaches if it says so (the checker decides)
+    if syn.hub is None and method == "general" and (model is None or getattr(model, "grid_strategies", False)):
         with timings("grid strategy"):  # formations miss anchors where no one point blocks every lane
-            grid = search_grid_strategies(game, tol=tol, max_rounds=min(max_rounds, STEADY_ROUNDS))
+            grid = search_grid_strategies(game, tol=tol, max_rounds=min(max_rounds, STEADY_ROUNDS), model=model,
+                                          lattices=getattr(model, "pair_lattices", None))
         stats.update({f"grid {key}": value for key, value in grid.stats.items()})
+        if grid.success and model is not None:
+            grid = replace(grid, strategy=replace(grid.strategy, caps=model.caps, tolerates=model.tolerates))
     grid_note = f", {grid.message}" if grid is not None else ""
     if not syn.nodes and not (grid is not None and grid.success):
         return Solution(game, Outcome.UNDECIDED, method, None, None, None,
