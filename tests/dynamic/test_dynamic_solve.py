@@ -130,9 +130,10 @@ def test_curve_is_monotone_and_carries_only_rechecked_strategies():
 def test_pentagon_curve_is_monotone_and_converges_to_kinematic():
     """Issue 3: two pursuers on the pentagon, six accelerations; about a minute.
 
-    The dynamic layer plays formation strategies only, so it converges to the kinematic bracket of
-    the same class (`method="formations"`); the kinematic grid attractor with a guard may do better
-    (at r = 0.02 a moving guard and a grid walker win at 0.2953, where formations need 0.3091).
+    Formation strategies only (`method="formations"`), so the curve converges to the kinematic
+    bracket of the same class; with `method="general"` both layers also play the grid attractors,
+    which may do better (at r = 0.02 a moving guard and a grid walker win at 0.2953 kinematically,
+    where formations need 0.3091; tests/dynamic/test_dynamic_grid_strategies.py).
     """
     from kpdyn.dynamic import critical_speed_curve
 
