@@ -80,7 +80,7 @@ def lanes_and_reach(game: Game, tol: float, model=None) -> tuple[list, list[np.n
     return [model.lanes(s) for s in range(n)], [np.asarray(model.reach(s), float) - delta for s in range(n)]
 
 
-def walk_bits(game: Game, s: int, points: np.ndarray, lanes, delta: float, model=None) -> np.ndarray:
+def walk_bits(s: int, points: np.ndarray, lanes, delta: float, model=None) -> np.ndarray:
     """Per point, the bit mask of the lanes out of `s` a pursuer there holds all along a close-in
     walk: kinematically those it holds where it stands (the margins are concave up to the anchor);
     with a `model`, those its `walk_held` proves (both ends of the walk in its convex regions)."""
@@ -127,9 +127,9 @@ class _Attractor:
             self.capture_held.append(np.int64(bits.sum()))  # a move ending in capture holds what its start holds
             dist = np.hypot(*(self.points - p[s]).T)
             caught = bool(len(guards)) and np.hypot(*(guards - p[s]).T).min() <= r
-            walk = walk_bits(game, s, self.points, self.lanes[s], self.delta, model)
+            walk = walk_bits(s, self.points, self.lanes[s], self.delta, model)
             if len(guards):
-                walk = walk | np.bitwise_or.reduce(walk_bits(game, s, guards, self.lanes[s], self.delta, model))
+                walk = walk | np.bitwise_or.reduce(walk_bits(s, guards, self.lanes[s], self.delta, model))
             zero = (walk == bits.sum()) | (dist <= r * (1 - 1e-9)) | caught
             self.rank[s, zero] = 0
             self.round[s, zero] = 0

@@ -14,6 +14,10 @@ anchor, in capture). Ranks grow in rounds, as in `grid_strategy`:
   lane's target with `|q - q'|` and `|x - z|` within the pass's reach, with the move's length to
   spare on the mover's side so that the same state answers from both ends.
 
+With a `model` (the dynamic layer's inner regions and rest-to-rest reaches,
+`grid_strategy.lanes_and_reach`) rank 0 is a capture or a pair whose walks in hold every lane at
+both ends (`grid_strategy.walk_bits`), and no other move ends in capture.
+
 Answers come from a Euclidean distance transform of the ranked mover points of each (anchor, post)
 per round, minimised over the posts within reach. A state ranked at every anchor is a hub. The
 exported strategy is certified by the independent `checker.check_strategy` (`solve` checks it).
@@ -113,8 +117,8 @@ class _PairAttractor:
             self.full.append(np.int64(bits.sum()))
             caught = np.hypot(*(self.points - p[s]).T) <= r * (1 - 1e-9)
             guard_caught = np.hypot(*(posts - p[s]).T) <= r
-            walk = walk_bits(game, s, self.points, self.lanes[s], self.delta, model)[None, :] \
-                | walk_bits(game, s, posts, self.lanes[s], self.delta, model)[:, None]  # (Q, N)
+            walk = walk_bits(s, self.points, self.lanes[s], self.delta, model)[None, :] \
+                | walk_bits(s, posts, self.lanes[s], self.delta, model)[:, None]  # (Q, N)
             zero = (walk == bits.sum()) | caught[None, :] | guard_caught[:, None]
             self.rank[s][zero] = 0
             self.round[s][zero] = 0
@@ -311,7 +315,7 @@ def pair_grid_strategy(game: Game, *, h: float | None = None, tol: float = MARGI
     posts = guard_posts(game) if posts is None else np.asarray(posts, dtype=float)
     if posts.ndim != 2 or posts.shape[1] != 2 or not len(posts) or not np.all(np.isfinite(posts)):
         raise InvalidInputError(f"posts must be finite points (Q, 2), got shape {posts.shape}")
-    if not (isinstance(memory_limit, (int, float)) and memory_limit > 0):
+    if isinstance(memory_limit, bool) or not (isinstance(memory_limit, (int, float)) and memory_limit > 0):
         raise InvalidInputError(f"memory_limit must be a number of bytes > 0, got {memory_limit!r}")
     need = estimate_pair_bytes(game, posts, h=float(h), tol=tol, model=model)
     if need > memory_limit:
