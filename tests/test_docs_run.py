@@ -136,7 +136,7 @@ NOT_RUN = {  # times on 2 shared cores
     "kpdyn regions --layout regular:4 --pursuers 1 --capture-radius 0.05 --accelerations 0.25:1000 --out square.nc "
     "--plot square.png": "the same trace, over 26 minutes",
     "kpdyn regions --layout regular:5 --pursuers 2 --capture-radius 0.05 --accelerations 0.25:1000 --out pentagon.nc "
-    "--plot pentagon.png": "the pentagon's trace, m = 2: about 25 minutes",
+    "--plot pentagon.png": "the pentagon's trace, m = 2: about 17 minutes (docs/win-regions.md)",
     "kpdyn regions --layout regular:4 --pursuers 1 --capture-radius 0.05 --accelerations "
     "0.25,0.5,1,2,5,10,20,50,100,1000 --max-rows 10": "ten rows with the position-velocity grid: over 40 minutes",
     "kpdyn solve --layout regular:4 --pursuers 1 --capture-radius 0.05 --speed 2 --max-acceleration 0.25 "
