@@ -1,8 +1,9 @@
 """Dynamic verdicts: `solve` and `critical_speed` for acceleration-bounded pursuers.
 
 The pipeline is the kinematic one (`kpdyn.kinematic.solve.solve_with`) with the sound motion model
-of `model.DynamicModel`, formations built in the inner regions of `interception.inner_lanes`, and
-the independent `checker.check_strategy` as the certificate. The evader certificate of the
+of `model.DynamicModel`, formations built in the inner regions of `interception.inner_lanes` (and,
+where no formation closes in, the grid strategies ranked in the same regions, at full speed only),
+and the independent `checker.check_strategy` as the certificate. The evader certificate of the
 kinematic game stays valid: bounded acceleration only weakens the pursuers.
 """
 
