@@ -123,7 +123,7 @@ class DynamicModel:
             return False
         ls = self._lanes[s]
         q = walk_points(self.game, s, x)
-        held = (margins(ls, x) >= delta) & (margins(ls, q) >= delta)  # (m, L)
+        held = self.walk_held(s, x, delta)  # (m, L)
         out = {lane.target: lane for lane in self.game.layout.lanes_from(s)}
         for li in np.flatnonzero(~held.any(axis=0)):  # lanes the convex regions do not hold
             lane = out[int(ls.targets[li])]

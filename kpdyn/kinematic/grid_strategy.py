@@ -36,6 +36,7 @@ from ..errors import InvalidInputError
 from ..game import Game
 from ..numerics import MARGIN_TOL
 from ._grid_strategy_kernels import grow_round
+from .evader_verdict import MEMORY_LIMIT
 from .regions import lane_set, margins
 from .strategy import Caps, Responses, Strategy, StrategyNode
 
@@ -355,7 +356,7 @@ def with_idle_pursuers(strategy: Strategy, pursuers: int) -> Strategy:
 
 
 def search_grid_strategies(game: Game, *, tol: float = MARGIN_TOL, max_rounds: int = 64,
-                           memory_limit: float | None = None, model=None, lattices=None) -> GridStrategyResult:
+                           memory_limit: float = MEMORY_LIMIT, model=None, lattices=None) -> GridStrategyResult:
     """The first grid strategy found for `game`: one pursuer alone (the others, if any, wait at its
     hub), then with `m > 1` the others as guards at each set of `m - 1` anchors (at most
     `MAX_GUARD_SETS` sets, on a grid of twice the default cell side), then with `m = 2` the
@@ -366,11 +367,8 @@ def search_grid_strategies(game: Game, *, tol: float = MARGIN_TOL, max_rounds: i
     skipped, and the message says so. `model`: regions and reaches other than the kinematic
     ones, for every attractor (`lanes_and_reach`); `lattices`: posts a side of the moving guard's
     lattices, in turn (default `PAIR_LATTICES`)."""
-    from .evader_verdict import MEMORY_LIMIT
     from .pair_grid_strategy import (PAIR_LATTICES, estimate_pair_bytes, guard_posts,  # it builds on this module
                                      pair_grid_strategy)
-
-    memory_limit = MEMORY_LIMIT if memory_limit is None else memory_limit
 
     one = Game(game.layout, 1, game.pursuer_speed, game.evader_speed, game.capture_radius, game.evader_waits)
     result = grid_strategy(one, tol=tol, max_rounds=max_rounds, model=model)
