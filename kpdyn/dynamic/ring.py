@@ -11,6 +11,10 @@ only if, from every state of the cell and for every pursuer motion,
 - the pursuer ends the pass outside the circle of `t`: the same outer reach at `T` misses the
   open disc `Disc(p_t, rho_t)`.
 
+A cell names no pass (`OUTGOING`) if every state in it moves outwards faster than the thrust
+can turn it, `n . w > g a` (`n` the circle's outward normal): no pursuer reaches the circle
+there for the first time.
+
 Then the evader is never caught (docs/evader-certificates.md, "the ring certificate"). Every test
 favours the pursuer: the arc lies in a disc of radius `2 rho sin(dtheta / 4)` about its midpoint,
 the velocity square in one of radius `hw sqrt 2` about its centre, both added to every reach, and
@@ -33,11 +37,14 @@ from ..numerics import SAFE_SET_TOL
 from ..validation import count
 from .limits import Limits, require_one_pursuer
 
-__all__ = ["RingCertificate", "RingResult", "ring_certificate", "cell_boxes", "lens_distance"]
+__all__ = ["RingCertificate", "RingResult", "ring_certificate", "cell_boxes", "lens_distance", "OUTGOING"]
 
 # rho / nearest-anchor distance, and lead / shortest pass time: every pair is tried in turn
 DEFAULT_FRACTIONS = (0.07, 0.08, 0.09, 0.1, 0.11, 0.12, 0.13, 0.14, 0.16, 0.18, 0.2, 0.25, 0.3, 0.35, 0.4)
 DEFAULT_LEADS = (0.0, 0.025, 0.05, 0.1, 0.2)
+# `targets` of a cell whose states all move outwards, so that no pursuer first reaches the circle there
+OUTGOING = -1
+NO_TARGET = -2  # the solver's mark for a cell still without one
 
 
 @dataclass(frozen=True, eq=False)
@@ -47,7 +54,8 @@ class RingCertificate:
     `<= max_acceleration` and speed `<= speed_ratio * v_e` (Euclidean; a jerk bound only weakens
     the pursuer). `cells (C, 5)`: `(anchor, level, i, j, k)`, the angle interval
     `2 pi [i, i + 1) / 2^(level + theta_offset)` and velocity square `[-V, V]^2` cut into
-    `2^level` per axis at `(j, k)`, `V = speed_ratio * v_e`; `targets (C,)`: where the evader passes."""
+    `2^level` per axis at `(j, k)`, `V = speed_ratio * v_e`; `targets (C,)`: where the evader passes,
+    or `OUTGOING` (-1) where every state moves outwards and no pursuer first reaches the circle."""
 
     speed_ratio: float
     capture_radius: float
@@ -145,6 +153,7 @@ class _Tester:
         self.a = limits.max_acceleration
         self.radii, self.anchors = radii, anchors
         self.theta_offset, self.samples, self.eps = theta_offset, samples, eps
+        self.eps_speed = eps / (game.layout.shortest_lane / game.evader_speed)
 
     def geometry(self, s: int, cells: np.ndarray):
         """Arc midpoints `x_c`, their blur `dx`, velocity centres `w_c` and blur `dw`; and which
@@ -181,14 +190,28 @@ class _Tester:
                           float(ball_v[1]), T, int(self.samples), a, v, ve, r + eps, ok)
         return ok
 
+    def outgoing(self, s: int, cells: np.ndarray, points: bool = False) -> np.ndarray:
+        """Cells where every state moves `y = x + g w` outwards faster than `g a`: `n . w > g a`
+        with `n` the outward normal of the arc. No pursuer first reaches the circle there (its
+        distance to `p_s` would have been below `rho_s` just before). With `points`, the centre
+        state alone (no blur). The arc's normals lie within `2 sin(dtheta / 4)` of the middle one
+        and the velocities within `hw sqrt 2` of the centre."""
+        lo, hi, w_lo, hw = cell_boxes(cells, self.theta_offset, self.v)
+        mid = 0.5 * (lo + hi)
+        wc = w_lo + hw[:, None]
+        radial = np.cos(mid) * wc[:, 0] + np.sin(mid) * wc[:, 1]
+        if not points:
+            radial = radial - _norm(wc) * 2 * np.sin(np.minimum((hi - lo) / 4, np.pi / 2)) - hw * math.sqrt(2.0)
+        return radial > self.lead * self.a + self.eps_speed
+
     def targets(self, s: int, cells: np.ndarray):
-        """`(target or -1, meets the speed disc)` per cell."""
+        """`(target, OUTGOING or NO_TARGET, meets the speed disc)` per cell."""
         xc, dx, wc, dw, meets = self.geometry(s, cells)
-        out = np.full(len(cells), -1, np.int64)
+        out = np.where(self.outgoing(s, cells), OUTGOING, NO_TARGET).astype(np.int64)
         for t in self.anchors:
             if t == s:
                 continue
-            todo = np.flatnonzero(meets & (out < 0))
+            todo = np.flatnonzero(meets & (out == NO_TARGET))
             if not len(todo):
                 break
             ok = self.lane_ok(s, t, xc[todo], dx[todo], wc[todo], dw[todo])
@@ -222,11 +245,11 @@ def _refine(tester: _Tester, s: int, start_level: int, max_level: int, max_cells
     leaves, targets, total = [], [], 0
     while len(todo):
         tgt, meets = tester.targets(s, todo)
-        keep = meets & (tgt >= 0)
+        keep = meets & (tgt != NO_TARGET)
         leaves.append(todo[keep])
         targets.append(tgt[keep])
         total += int(keep.sum())
-        failed = todo[meets & (tgt < 0)]
+        failed = todo[meets & (tgt == NO_TARGET)]
         if not len(failed):
             break
         hopeless = ~_centres_pass(tester, s, failed)
@@ -245,10 +268,10 @@ def _refine(tester: _Tester, s: int, start_level: int, max_level: int, max_cells
 
 
 def _centres_pass(tester: _Tester, s: int, cells: np.ndarray) -> np.ndarray:
-    """Per cell: its centre state, as a point, has a target (or lies outside the speed disc).
-    Necessary for the cell to have one."""
+    """Per cell: its centre state, as a point, has a target, moves outwards (`Tester.outgoing`) or
+    lies outside the speed disc. Necessary for the cell to have a target or be outgoing."""
     xc, _, wc, _, _ = tester.geometry(s, cells)
-    found = np.hypot(wc[:, 0], wc[:, 1]) > tester.v
+    found = (np.hypot(wc[:, 0], wc[:, 1]) > tester.v) | tester.outgoing(s, cells, points=True)
     zero = np.zeros(len(xc))
     for t in tester.anchors:
         if t != s:

@@ -18,6 +18,12 @@ disc of radius `hw sqrt 2`, so `x` within `dx = 2 rho sin(dtheta / 4) + g hw sqr
   (both hold `x(T) + g w(T)`) have no common point. Three
   discs meet iff one of their centres or one of the crossing points of two of their circles lies
   in all three (the boundary of a non-empty intersection has a vertex, or is one whole circle).
+
+A cell may name no pass (target -1) if every state in it has `n . w > g a + eps / T_min`, `n` the
+outward normal at its point of the arc: there `|x + g w - p_s|` grows (its rate is
+`n . (w + g u) >= n . w - g a`), so no pursuer reaches the circle there for the first time. The
+checker bounds `n . w` below by the least `n . w_c` over the arc (at an end, or `-|w_c|` if the
+arc holds the direction of `-w_c`) less `hw sqrt 2`.
 """
 
 from __future__ import annotations
@@ -170,8 +176,11 @@ def check_ring_certificate(game: Game, limits, certificate, *, tol: float = SAFE
     if (level < 0).any() or (cells[:, 2] < 0).any() or (cells[:, 2] >= 2 ** (level + off)).any() or \
             (cells[:, 3:] < 0).any() or (cells[:, 3:] >= 2 ** level[:, None]).any():
         report("a cell index is out of range for its level")
-    if not np.isin(cells[:, 0], anchors).all() or not np.isin(targets, anchors).all() or (targets == cells[:, 0]).any():
-        report("every cell must be at an anchor of the certificate and pass to another of them")
+    outgoing = targets == -1
+    if not np.isin(cells[:, 0], anchors).all() or not np.isin(targets[~outgoing], anchors).all() or \
+            (targets == cells[:, 0]).any():
+        report("every cell must be at an anchor of the certificate and pass to another of them, or be -1 "
+               "(its states move outwards)")
     if found:
         return SafeSetCheck(False, tuple(found), 0)
     deepest = int(level.max()) if len(level) else 0
@@ -194,7 +203,21 @@ def check_ring_certificate(game: Game, limits, certificate, *, tol: float = SAFE
     # the cell holds the states with x + g w on its arc and w in its square
     xc = p[cells[:, 0]] + rho[:, None] * np.stack([np.cos(mid), np.sin(mid)], -1) - g * wc
     dx = 2 * rho * np.sin(np.minimum(dtheta / 4, np.pi / 2)) + g * dw
-    checked = 0
+    # a cell without a pass: every state's y = x + g w must move away from p_s faster than g a, so
+    # that no pursuer first reaches the circle there; the least n . w_c over the arc is at an end,
+    # or -|w_c| if the arc holds the direction opposite to w_c
+    lo, hi = dtheta * cells[:, 2], dtheta * (cells[:, 2] + 1)
+    speed_c = np.hypot(wc[:, 0], wc[:, 1])
+    opposite = np.mod(np.arctan2(-wc[:, 1], -wc[:, 0]) - lo, 2 * np.pi) <= hi - lo
+    least = np.minimum(np.cos(lo) * wc[:, 0] + np.sin(lo) * wc[:, 1], np.cos(hi) * wc[:, 0] + np.sin(hi) * wc[:, 1])
+    least = np.where(opposite, -speed_c, least) - side / 2 * math.sqrt(2.0)
+    t_min = game.layout.shortest_lane / ve
+    moving_out = least > g * a + eps / t_min
+    if (outgoing & ~moving_out).any():
+        bad = np.flatnonzero(outgoing & ~moving_out)[0]
+        report(f"anchor {cells[bad, 0]}, cell {cells[bad].tolist()} has no pass, but some of its states do not "
+               f"move outwards faster than lead a = {g * a:.6g}")
+    checked = int(outgoing.sum())
     for s in anchors:
         for t in anchors:
             rows = np.flatnonzero((cells[:, 0] == s) & (targets == t))

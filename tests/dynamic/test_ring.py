@@ -12,7 +12,7 @@ import pytest
 import kpdyn
 from kpdyn.dynamic import Limits
 from kpdyn.dynamic.evader import check_dynamic_evader, dynamic_grid_certificate
-from kpdyn.dynamic.ring import cell_boxes, lens_distance, ring_certificate
+from kpdyn.dynamic.ring import OUTGOING, cell_boxes, lens_distance, ring_certificate
 from kpdyn.dynamic.ring_check import check_ring_certificate, discs_meet, min_pass_clearance
 from kpdyn.errors import InvalidInputError
 from kpdyn.persistence import read
@@ -118,6 +118,34 @@ def test_checker_refuses_tampered_certificates(square_a1):
     assert not check_ring_certificate(two, limits, cert).ok
 
 
+def test_outgoing_cells_move_outwards_and_the_checker_holds_them_to_it(square_a1):
+    """A cell without a pass (target OUTGOING) is sound only if every state in it has
+    `n . w > g a`: sampled states of the solver's outgoing cells do, and marking an inward cell
+    outgoing is refused."""
+    game, cert = square_a1
+    a, v, g = cert.max_acceleration, game.pursuer_speed, cert.lead
+    out = np.flatnonzero(cert.targets == OUTGOING)
+    assert len(out) > 100  # the square at k = 0.8, a = 1 has 300-1000 of them
+    rng = np.random.default_rng(3)
+    lo, hi, w_lo, hw = cell_boxes(cert.cells[out], cert.theta_offset, cert.speed_ratio * game.evader_speed)
+    c = rng.integers(0, len(out), 40_000)
+    th = lo[c] + (hi[c] - lo[c]) * rng.random(len(c))
+    w = w_lo[c] + 2 * hw[c, None] * rng.random((len(c), 2))
+    keep = np.hypot(*w.T) <= v
+    rate = np.cos(th) * w[:, 0] + np.sin(th) * w[:, 1] - g * a  # d|y - p_s|/dt under the worst thrust
+    assert keep.sum() > 10_000 and rate[keep].min() > 0
+    # an inward cell (its centre velocity points at the anchor) marked outgoing is refused
+    lo_all, hi_all, w_lo_all, hw_all = cell_boxes(cert.cells, cert.theta_offset, cert.speed_ratio * game.evader_speed)
+    mid_all, wc_all = 0.5 * (lo_all + hi_all), w_lo_all + hw_all[:, None]
+    inward = np.flatnonzero((cert.targets != OUTGOING) &
+                            (np.cos(mid_all) * wc_all[:, 0] + np.sin(mid_all) * wc_all[:, 1] < -0.1))
+    assert len(inward)
+    targets = cert.targets.copy()
+    targets[inward[0]] = OUTGOING
+    report = check_ring_certificate(game, Limits(a), dataclasses.replace(cert, targets=targets))
+    assert not report.ok and any("no pass" in v for v in report.violations)
+
+
 def _simulate(game, cert, a, v, seed, count=400, steps=1200):
     """Closest approach to the ball minus r, and the end's `|x + g w - p_t| - rho_t`, of
     double-integrator pursuers (|u| <= a, |w| <= v, velocity projected onto the speed disc, which
@@ -127,7 +155,7 @@ def _simulate(game, cert, a, v, seed, count=400, steps=1200):
     lo, hi, w_lo, hw = cell_boxes(cert.cells, cert.theta_offset, cert.speed_ratio * ve)
     c = rng.integers(0, len(cert.cells), 4 * count)
     w = w_lo[c] + 2 * hw[c, None] * rng.random((len(c), 2))
-    keep = np.hypot(*w.T) <= v
+    keep = (np.hypot(*w.T) <= v) & (cert.targets[c] != OUTGOING)  # outgoing cells: their own test
     c, w = c[keep][:count], w[keep][:count]
     th = lo[c] + (hi[c] - lo[c]) * rng.random(len(c))
     s, t = cert.cells[c, 0], cert.targets[c]
@@ -197,14 +225,15 @@ def test_ring_is_the_first_dynamic_evader_certificate_and_round_trips(tmp_path, 
     assert report.ok, report
     loaded = read(path).value.evader_certificate
     assert np.array_equal(loaded.cells, sol.evader_certificate.cells)
+    assert np.array_equal(loaded.targets, sol.evader_certificate.targets) and (loaded.targets == OUTGOING).any()
     assert loaded.lead == sol.evader_certificate.lead and loaded.radii == sol.evader_certificate.radii
 
 
-def test_the_finer_search_of_the_docs_certifies_the_square_at_a_2_k_0_8():
-    """docs/evader-certificates.md: a few seconds."""
-    game = _square(0.8)
-    result = ring_certificate(game, Limits(2.0), fractions=tuple(np.round(np.arange(0.06, 0.2, 0.005), 4)),
+def test_the_finer_search_of_the_docs_certifies_the_square_at_a_1_k_0_88():
+    """docs/evader-certificates.md: a second."""
+    game = _square(0.88)
+    result = ring_certificate(game, Limits(1.0), fractions=tuple(np.round(np.arange(0.06, 0.2, 0.005), 4)),
                               leads=(0.0, 0.01, 0.02, 0.03, 0.04, 0.06), samples=2048, max_level=8)
     assert result.success, result.message
-    assert check_ring_certificate(game, Limits(2.0), result.certificate).ok
-    assert not ring_certificate(_square(0.8), Limits(2.0)).success  # the defaults stop at 0.791
+    assert check_ring_certificate(game, Limits(1.0), result.certificate).ok
+    assert not ring_certificate(game, Limits(1.0)).success  # the defaults stop at 0.874
