@@ -10,12 +10,13 @@ lane's tests are tight (the angle and both velocity axes halved together), times
 intervals per lane; it does not depend on `k` through a grid, unlike the dynamic grid, whose
 position box grows by `v T_max`.
 
-Measured (`--repeat 3`, medians, the other core idle): a = 0.5, k = 0.9: 0.10 s, 5,040 cells
-(328 outgoing), check 0.07 s; a = 1, k = 0.87: 0.09 s, 6,656 cells (552), check 0.06 s; a = 2,
-k = 0.8: 0.11 s, 10,184 cells (984), check 0.09 s; a = 5, k = 0.62 (no certificate): 0.49 s.
-Before outgoing cells (session 21, rows k = 0.84 and 0.79 at a = 1 and 2, where 0.87 and 0.8 had
-no certificate): 0.13, 0.37, 0.41 and 0.93 s; before the interception test was compiled: 1.2,
-3.4, 4.0 and 8.0 s.
+Measured (`--repeat 3`, medians, the other core idle), with outgoing cells and the ramp bound:
+a = 0.5, k = 0.9: 0.11 s, 4,592 cells (312 outgoing), check 0.04 s; a = 1, k = 0.9: 0.22 s,
+8,360 cells (320), check 0.12 s; a = 2, k = 0.88: 0.33 s, 7,136 cells (560), check 0.17 s;
+a = 5, k = 0.64: 1.25 s, 11,760 cells (328), check 0.53 s; a = 5, k = 0.7 (no certificate):
+1.16 s. Before either (session 21, rows k = 0.84, 0.79 and 0.62 at a = 1, 2 and 5, the most it
+proved then): 0.37, 0.41 and 0.93 s (failing); before the interception test was compiled: 3.4,
+4.0 and 8.0 s.
 """
 
 import argparse
@@ -27,7 +28,7 @@ from kpdyn.dynamic.ring import OUTGOING, ring_certificate
 from kpdyn.dynamic.ring_check import check_ring_certificate
 
 R = 0.05
-ROWS = [(0.5, 0.9), (1.0, 0.87), (2.0, 0.8), (5.0, 0.62)]
+ROWS = [(0.5, 0.9), (1.0, 0.9), (2.0, 0.88), (5.0, 0.64), (5.0, 0.7)]
 
 
 def main() -> None:
@@ -36,7 +37,8 @@ def main() -> None:
     parser.add_argument("--layout", default="regular:4")
     args = parser.parse_args()
     layout = kpdyn.regular_polygon(int(args.layout.split(":")[1]))
-    print(f"{'a':>5} {'k':>6} {'verdict':>9} {'rho':>7} {'lead':>7} {'cells':>8} {'outgoing':>8} {'solve s':>8} {'check s':>8}")
+    print(f"{'a':>5} {'k':>6} {'verdict':>9} {'rho':>7} {'lead':>7} {'cells':>8} {'outgoing':>8} "
+          f"{'solve s':>8} {'check s':>8}")
     for a, k in ROWS:
         game = kpdyn.Game(layout, 1, k, capture_radius=R)
         solve_s, result = timed(lambda: ring_certificate(game, Limits(a)), args.repeat)

@@ -7,9 +7,12 @@ states on the circle (an arc of angles times a square of velocities); it names a
 only if, from every state of the cell and for every pursuer motion,
 
 - the pass is never intercepted: at every `tau` in `[0, T]` the ball `b(tau)` is farther than
-  `r` from the outer reach `Disc(x + w tau, a tau^2/2)` intersected with `Disc(x, v tau)`;
-- the pursuer ends the pass outside the circle of `t`: the same outer reach at `T` misses the
-  open disc `Disc(p_t, rho_t)`.
+  `r` from the outer reach `Disc(x + w tau, a tau^2/2)`, or beyond the ramp half-plane
+  `e . (z - x) <= ramp(e . w, tau)` (`e` towards the ball; along `e` the speed is at most
+  `min(v, e . w + a t)`, `_ring_kernels.ramp`), which is never weaker than `Disc(x, v tau)`;
+- the pursuer ends the pass outside the circle of `t`: the outer reach of `x + g w` at `T` (a
+  lens of two discs, or the ramp half-plane towards `p_t`) misses the open disc
+  `Disc(p_t, rho_t)`.
 
 A cell names no pass (`OUTGOING`) if every state in it moves outwards faster than the thrust
 can turn it, `n . w > g a` (`n` the circle's outward normal): no pursuer reaches the circle
@@ -172,7 +175,7 @@ class _Tester:
 
     def lane_ok(self, s: int, t: int, xc, dx, wc, dw) -> np.ndarray:
         """Which cells may pass `s -> t`: free at every time interval and outside `rho_t` on arrival."""
-        from ._ring_kernels import never_intercepted
+        from ._ring_kernels import never_intercepted, ramps
 
         p, ve, v, a, r, eps = self.p, self.ve, self.v, self.a, self.r, self.eps
         length = float(np.linalg.norm(p[t] - p[s]))
@@ -183,6 +186,11 @@ class _Tester:
         g = self.lead
         ok = lens_distance(p[t], xc + wc * (T + g), dx + dw * (T + g) + a * T * (0.5 * T + g), xc,
                            dx + v * (T + g)) > self.radii[t] + eps
+        # or the ramp along u = unit(p_t - x_c): u . (y(T) - x) <= ramp(u . w, T) + g min(v, u . w + a T)
+        gap = p[t] - xc
+        dist = _norm(gap)
+        s0 = np.minimum(v, (gap * wc).sum(1) / np.where(dist > 0, dist, 1.0) + dw)
+        ok |= dist - dx - ramps(s0, T, a, v) - g * np.minimum(v, s0 + a * T) > self.radii[t] + eps
         rel0 = p[s] - xc  # ball minus the cell's position centre at tau = 0
         never_intercepted(np.ascontiguousarray(rel0[:, 0]), np.ascontiguousarray(rel0[:, 1]),
                           np.ascontiguousarray(wc[:, 0]), np.ascontiguousarray(wc[:, 1]),
@@ -259,7 +267,8 @@ def _refine(tester: _Tester, s: int, start_level: int, max_level: int, max_cells
             lo, hi, w_lo, hw = cell_boxes(failed[:1], tester.theta_offset, tester.v)
             w = w_lo[0] + hw[0]
             where = "even as a point" if hopeless.any() else f"at the finest cells (level {max_level})"
-            return None, (f"anchor {s}: no pass from the states at angle {math.degrees(0.5 * (lo[0] + hi[0])):.1f} deg, "
+            angle = math.degrees(0.5 * (lo[0] + hi[0]))
+            return None, (f"anchor {s}: no pass from the states at angle {angle:.1f} deg, "
                           f"velocity ({w[0]:.3g}, {w[1]:.3g}) {where}")
         todo = _children(failed)
         if total + len(todo) > max_cells:

@@ -12,12 +12,17 @@ disc of radius `hw sqrt 2`, so `x` within `dx = 2 rho sin(dtheta / 4) + g hw sqr
   `q2 = |b - x_c|^2 - (r + eps + dx + v tau)^2`. Its minimum lies at `0`, `T`, a stationary point
   of `q1` (a cubic) or `q2` (linear), or where `q1 = q2` (a quartic): every real part of those
   roots in `[0, T]` is a candidate (batched companion-matrix eigenvalues), and so are 65 evenly
-  spaced times;
+  spaced times. Where that fails, `ramp_pass_clear` proves it piece by piece with a third bound,
+  the ramp: along a unit `e` the pursuer's speed is at most `min(v, e . w + a t)`, so
+  `e . (x(tau) - x) <= ramp(e . w, tau)` (`_ramp`, convex in `tau`);
 - outside the next circle on arrival: the three discs `Disc(p_t, rho_t + eps)`,
   `Disc(x_c + w_c (T + g), dx + dw (T + g) + a (T^2/2 + g T))` and `Disc(x_c, dx + v (T + g))`
   (both hold `x(T) + g w(T)`) have no common point. Three
   discs meet iff one of their centres or one of the crossing points of two of their circles lies
   in all three (the boundary of a non-empty intersection has a vertex, or is one whole circle).
+  Or `x(T) + g w(T)` is in a half-plane that misses the disc: with `e` the unit vector from
+  `x_c` to `p_t`, `e . (x(T) + g w(T) - x_c) <= dx + ramp(s0, T) + g min(v, s0 + a T)`,
+  `s0 = min(v, e . w_c + dw)`.
 
 A cell may name no pass (target -1) if every state in it has `n . w > g a + eps / T_min`, `n` the
 outward normal at its point of the arc: there `|x + g w - p_s|` grows (its rate is
@@ -37,7 +42,7 @@ from ..kinematic.safeset_check import SafeSetCheck
 from ..numerics import ROUND_OFF, SAFE_SET_TOL
 from .limits import unsupported_motion
 
-__all__ = ["check_ring_certificate", "min_pass_clearance", "discs_meet"]
+__all__ = ["check_ring_certificate", "min_pass_clearance", "ramp_pass_clear", "discs_meet"]
 
 
 def _poly_mul(p, q):
@@ -66,11 +71,8 @@ def _real_roots(c) -> np.ndarray:
     return np.linalg.eigvals(comp).real
 
 
-def min_pass_clearance(rel0, ball_v, wc, dx, dw, T: float, a: float, v: float, radius: float) -> np.ndarray:
-    """`min over tau in [0, T] of max(q1, q2)` per row (see the module docstring), for ball minus
-    centre offsets `rel0 (N, 2)` at `tau = 0`, ball velocity `ball_v (2,)`, velocity centres
-    `wc (N, 2)`, blurs `dx, dw (N,)` and `radius = r + eps`. Positive: never intercepted."""
-    rel0, wc = np.asarray(rel0, float), np.asarray(wc, float)
+def _clearance_polys(rel0, ball_v, wc, dx, dw, a: float, v: float, radius: float):
+    """`q1, q2 (N, 5)` of `min_pass_clearance` (increasing degree in `tau`)."""
     N = len(rel0)
     d1 = ball_v[None, :] - wc  # q1: |rel0 + d1 tau|^2 - R1(tau)^2
     sq1 = np.stack([(rel0 ** 2).sum(1), 2 * (rel0 * d1).sum(1), (d1 ** 2).sum(1)], -1)
@@ -83,6 +85,16 @@ def min_pass_clearance(rel0, ball_v, wc, dx, dw, T: float, a: float, v: float, r
     R2 = np.stack([radius + dx, np.full(N, v)], -1)
     q2 = np.zeros((N, 5))
     q2[:, :3] += sq2 - _poly_mul(R2, R2)
+    return q1, q2
+
+
+def min_pass_clearance(rel0, ball_v, wc, dx, dw, T: float, a: float, v: float, radius: float) -> np.ndarray:
+    """`min over tau in [0, T] of max(q1, q2)` per row (see the module docstring), for ball minus
+    centre offsets `rel0 (N, 2)` at `tau = 0`, ball velocity `ball_v (2,)`, velocity centres
+    `wc (N, 2)`, blurs `dx, dw (N,)` and `radius = r + eps`. Positive: never intercepted."""
+    rel0, wc = np.asarray(rel0, float), np.asarray(wc, float)
+    q1, q2 = _clearance_polys(rel0, ball_v, wc, dx, dw, a, v, radius)
+    N = len(rel0)
     diff = q1 - q2  # leading coefficient -a^2/4
     deriv1 = q1[:, 1:] * np.arange(1, 5)  # cubic, leading -a^2
     stationary2 = -q2[:, 1:2] / np.where(q2[:, 2:3] != 0, 2 * q2[:, 2:3], 1.0)  # q2' = 0
@@ -90,6 +102,62 @@ def min_pass_clearance(rel0, ball_v, wc, dx, dw, T: float, a: float, v: float, r
                                  np.broadcast_to(np.linspace(0.0, T, 65), (N, 65))], axis=1)
     candidates = np.clip(candidates, 0.0, T)
     return np.maximum(_poly_eval(q1, candidates), _poly_eval(q2, candidates)).min(axis=1)
+
+
+def _ramp(s0, tau, a: float, v: float):
+    """Most `u . (x(tau) - x)` (distance) for a unit `u` with `u . x'(0) <= s0 <= v`: the speed along
+    `u` is at most `min(v, s0 + a t)`, so the gain is `s0 tau + a tau^2 / 2` until that reaches `v`
+    at `(v - s0) / a`, then grows at `v`. Convex in `tau` (its slope never falls)."""
+    bend = (v - s0) / a
+    return np.where(tau <= bend, s0 * tau + 0.5 * a * tau * tau, v * tau - (v - s0) ** 2 / (2 * a))
+
+
+def ramp_pass_clear(rel0, ball_v, wc, dx, dw, T: float, a: float, v: float, radius: float, *,
+                    pieces: int = 64, depth: int = 14) -> np.ndarray:
+    """Per row: is the pass never intercepted, proved piece by piece? `[0, T]` is cut into `pieces`,
+    and a piece that no test below clears is halved, down to `depth` halvings. A piece `[l, h]`
+    is clear if on all of it `q1 > 0` or `q2 > 0` (`min_pass_clearance`; the least value of each
+    on the piece is at an end or at a stationary point), or if the ramp bound along the fixed unit
+    `u` from the centre to the ball at the piece's middle exceeds `radius` on it:
+    `u . (b(tau) - x_c) - dx - ramp(min(v, u . w_c + dw), tau)` is linear minus convex in `tau`, so
+    its least value is at an end. A row fails as soon as all three fail at a piece's middle (no
+    halving can clear that time). Same arguments as `min_pass_clearance`."""
+    rel0, wc = np.asarray(rel0, float), np.asarray(wc, float)
+    N = len(rel0)
+    dx, dw = np.broadcast_to(np.asarray(dx, float), N), np.broadcast_to(np.asarray(dw, float), N)
+    q1, q2 = _clearance_polys(rel0, ball_v, wc, dx, dw, a, v, radius)
+    stationary = np.concatenate([_real_roots(q1[:, 1:] * np.arange(1, 5)),
+                                 -q2[:, 1:2] / np.where(q2[:, 2:3] != 0, 2 * q2[:, 2:3], 1.0)], axis=1)
+    row = np.repeat(np.arange(N), pieces)
+    lo = np.tile(np.arange(pieces) * (T / pieces), N)
+    width = np.full(len(row), T / pieces)
+    clear = np.ones(N, bool)
+    for level in range(depth + 1):
+        hi, mid = lo + width, lo + width / 2
+        root = stationary[row]
+        inner = np.where((root > lo[:, None]) & (root < hi[:, None]), root, mid[:, None])
+        ends = np.stack([lo, hi, mid], 1)
+        v1 = _poly_eval(q1[row], np.concatenate([ends, inner[:, :3]], 1))
+        v2 = _poly_eval(q2[row], np.concatenate([ends, inner[:, 3:]], 1))
+        to_ball = rel0[row] + ball_v[None, :] * mid[:, None]
+        dist = np.hypot(to_ball[:, 0], to_ball[:, 1])
+        u = to_ball / np.where(dist > 0, dist, 1.0)[:, None]
+        s0 = np.minimum(v, (u * wc[row]).sum(1) + dw[row])
+        along, speed = (u * rel0[row]).sum(1) - dx[row], (u * ball_v[None, :]).sum(1)
+        ramp_lo = along + speed * lo - _ramp(s0, lo, a, v)
+        ramp_hi = along + speed * hi - _ramp(s0, hi, a, v)
+        ok = (v1.min(1) > 0) | (v2.min(1) > 0) | ((np.minimum(ramp_lo, ramp_hi) > radius) & (dist > 0))
+        hopeless = (v1[:, 2] <= 0) & (v2[:, 2] <= 0) & ((along + speed * mid - _ramp(s0, mid, a, v) <= radius) |
+                                                       (dist == 0))
+        clear[row[hopeless]] = False
+        failed = ~ok & clear[row]
+        if level == depth:
+            clear[row[failed]] = False
+        if level == depth or not failed.any():
+            break
+        row, lo, width = np.repeat(row[failed], 2), np.repeat(lo[failed], 2), np.repeat(width[failed] / 2, 2)
+        lo[1::2] += width[1::2]
+    return clear
 
 
 def discs_meet(centres, radii, slack: float) -> np.ndarray:
@@ -228,8 +296,12 @@ def check_ring_certificate(game: Game, limits, certificate, *, tol: float = SAFE
             T = length / ve
             ball_v = (p[t] - p[s]) / T
             for chunk in np.array_split(rows, max(1, len(rows) // 20000)):
-                clear = min_pass_clearance(p[s] - xc[chunk], ball_v, wc[chunk], dx[chunk], dw[chunk], T, a, v, r + eps)
-                bad = chunk[clear <= 0]
+                clear = min_pass_clearance(p[s] - xc[chunk], ball_v, wc[chunk], dx[chunk], dw[chunk], T, a, v,
+                                           r + eps) > 0
+                rest = np.flatnonzero(~clear)
+                clear[rest] = ramp_pass_clear(p[s] - xc[chunk[rest]], ball_v, wc[chunk[rest]], dx[chunk[rest]],
+                                              dw[chunk[rest]], T, a, v, r + eps)
+                bad = chunk[~clear]
                 if len(bad):
                     report(f"anchor {s}, cell {cells[bad[0]].tolist()}: the pass to {t} may be intercepted")
                 # y = x(T) + g w(T) = x + (T + g) w + int_0^T (T + g - s) u(s) ds, and |x(T) - x| <= v T,
@@ -237,8 +309,15 @@ def check_ring_certificate(game: Game, limits, certificate, *, tol: float = SAFE
                 centres = np.stack([np.broadcast_to(p[t], (len(chunk), 2)), xc[chunk] + wc[chunk] * (T + g),
                                     xc[chunk]], 1)
                 rad = np.stack([np.full(len(chunk), radii[t] + eps),
-                                dx[chunk] + dw[chunk] * (T + g) + a * (0.5 * T * T + g * T), dx[chunk] + v * (T + g)], 1)
-                late = chunk[discs_meet(centres, rad, 1e-12 * game.layout.scale)]
+                                dx[chunk] + dw[chunk] * (T + g) + a * (0.5 * T * T + g * T),
+                                dx[chunk] + v * (T + g)], 1)
+                meet = discs_meet(centres, rad, 1e-12 * game.layout.scale)
+                # or a half-plane: with u = unit(p_t - x_c), u . (y - x) <= ramp(u . w, T) + g min(v, u . w + a T)
+                gap = p[t] - xc[chunk]
+                dist = np.hypot(gap[:, 0], gap[:, 1])
+                s0 = np.minimum(v, (gap * wc[chunk]).sum(1) / np.where(dist > 0, dist, 1.0) + dw[chunk])
+                beyond = dist - dx[chunk] - _ramp(s0, T, a, v) - g * np.minimum(v, s0 + a * T) > radii[t] + eps
+                late = chunk[meet & ~beyond]
                 if len(late):
                     report(f"anchor {s}, cell {cells[late[0]].tolist()}: the pursuer may end the pass to {t} "
                            f"within {radii[t]:.6g} of it")

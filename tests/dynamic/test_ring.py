@@ -13,7 +13,9 @@ import kpdyn
 from kpdyn.dynamic import Limits
 from kpdyn.dynamic.evader import check_dynamic_evader, dynamic_grid_certificate
 from kpdyn.dynamic.ring import OUTGOING, cell_boxes, lens_distance, ring_certificate
-from kpdyn.dynamic.ring_check import check_ring_certificate, discs_meet, min_pass_clearance
+from kpdyn.dynamic._ring_kernels import ramps
+from kpdyn.dynamic.ring_check import _ramp as checker_ramp
+from kpdyn.dynamic.ring_check import check_ring_certificate, discs_meet, min_pass_clearance, ramp_pass_clear
 from kpdyn.errors import InvalidInputError
 from kpdyn.persistence import read
 from kpdyn.recheck import recheck
@@ -87,6 +89,90 @@ def test_min_pass_clearance_matches_dense_sampling():
     assert np.all(got <= brute + 1e-9)  # attained at a candidate time
     assert np.all(got >= brute - 1e-3)  # the sampling's resolution (slopes below 20, times 1.4e-5 / 2)
     assert (got < 0).any() and (got > 0).any()
+
+
+def test_ramp_bounds_every_simulated_motion_and_is_attained():
+    """`ramp(s0, tau)` bounds the gain `e . (x(tau) - x)` along a unit `e` with `e . w = s0`, for
+    double integrators with `|u| <= a`, `|w| <= v` (random piecewise-constant thrust, the
+    velocity projected onto the speed disc); thrust `a e` from `w = s0 e` attains it."""
+    rng = np.random.default_rng(11)
+    a, v, T, steps, N = 1.7, 0.8, 2.0, 4000, 300
+    dt = T / steps
+    e = np.array([1.0, 0.0])
+    w = rng.normal(size=(N, 2))
+    w *= (v * rng.random(N) / np.hypot(*w.T))[:, None]
+    w[:20] = np.stack([np.linspace(-v, v, 20), np.zeros(20)], -1)  # along e, to attain the bound
+    s0 = w @ e
+    x = np.zeros((N, 2))
+    worst = np.zeros(N)
+    for i in range(steps):
+        if i % 200 == 0:
+            d = rng.normal(size=(N, 2))
+            d[:20] = e
+            d[20:60] = e + 0.3 * rng.normal(size=(40, 2))  # near the bound's own thrust
+            u = a * d / np.hypot(*d.T)[:, None]
+        w2 = w + u * dt
+        w2 *= np.minimum(1.0, v / np.hypot(*w2.T))[:, None]
+        x += 0.5 * (w + w2) * dt
+        w = w2
+        tau = (i + 1) * dt
+        for bound in (ramps(s0, tau, a, v), checker_ramp(s0, tau, a, v)):
+            worst = np.maximum(worst, x @ e - bound)
+        assert np.allclose(ramps(s0, tau, a, v), checker_ramp(s0, tau, a, v))
+    assert worst.max() <= 1e-9
+    assert np.abs(x[:20] @ e - ramps(s0[:20], T, a, v)).max() < 1e-3  # attained (trapezoid steps)
+
+
+def test_ramp_pass_clear_agrees_with_dense_sampling():
+    """`ramp_pass_clear` clears every row where the pointwise bound `max(q1 > 0, q2 > 0, ramp along
+    the exact direction to the ball)` holds with room 1e-3 at 20,001 times, and rows that
+    `min_pass_clearance` cannot; simulated pursuers from states of a cleared row never come within
+    the radius of the ball, while they catch it from some rows it does not clear."""
+    rng = np.random.default_rng(6)
+    N, T, a, v, radius = 400, 1.4, 1.3, 0.9, 0.05
+    rel0, wc = rng.normal(size=(N, 2)) * 0.6, rng.normal(size=(N, 2)) * 0.4
+    wc *= np.minimum(1.0, v / np.hypot(*wc.T))[:, None]
+    ball_v = np.array([0.8, -0.6])
+    dx, dw = rng.uniform(0, 0.03, N), rng.uniform(0, 0.03, N)
+    got = ramp_pass_clear(rel0, ball_v, wc, dx, dw, T, a, v, radius)
+    tau = np.linspace(0, T, 20001)
+    rel = rel0[:, None, :] + (ball_v[None, None, :] - wc[:, None, :]) * tau[None, :, None]
+    c1 = np.hypot(rel[..., 0], rel[..., 1]) - (dx[:, None] + dw[:, None] * tau + 0.5 * a * tau ** 2)
+    to_ball = rel0[:, None, :] + ball_v[None, None, :] * tau[None, :, None]
+    dist = np.hypot(to_ball[..., 0], to_ball[..., 1])
+    c2 = dist - dx[:, None] - v * tau
+    s0 = np.minimum(v, (to_ball * wc[:, None, :]).sum(-1) / dist + dw[:, None])
+    c3 = dist - dx[:, None] - checker_ramp(s0, tau[None, :], a, v)
+    best = np.maximum(np.maximum(c1, c2), c3).min(axis=1) - radius
+    assert np.all(got[best > 1e-3])
+    old = min_pass_clearance(rel0, ball_v, wc, dx, dw, T, a, v, radius) > 0
+    assert np.all(got[old]) and (got & ~old).sum() > 10 and (~got).sum() > 10
+    # double integrators from the rows' state discs, thrust at the ball now, at where it will be
+    # in 0.3 and 0.8, or random; speed projected onto the disc |w| <= v
+    row = np.repeat(np.arange(N), 8)
+    policy = np.tile(np.arange(8), N) % 4
+    ang, ang2 = rng.uniform(0, 2 * np.pi, (2, len(row)))
+    x = -rel0[row] + (dx[row] * np.sqrt(rng.random(len(row))))[:, None] * np.stack([np.cos(ang), np.sin(ang)], -1)
+    w = wc[row] + (dw[row] * np.sqrt(rng.random(len(row))))[:, None] * np.stack([np.cos(ang2), np.sin(ang2)], -1)
+    w *= np.minimum(1.0, v / np.hypot(*w.T))[:, None]
+    steps = 3000
+    dt = T / steps
+    gap = np.full(len(row), np.inf)
+    lead = np.where(policy == 1, 0.3, np.where(policy == 2, 0.8, 0.0))
+    for i in range(steps):
+        b = ball_v * (i * dt)
+        if i % 150 == 0:
+            noise = rng.normal(size=(len(row), 2))
+        d = np.where((policy == 3)[:, None], noise, b + ball_v * lead[:, None] - x - w * lead[:, None])
+        u = a * d / np.maximum(np.hypot(*d.T), 1e-12)[:, None]
+        w2 = w + u * dt
+        w2 *= np.minimum(1.0, v / np.hypot(*w2.T))[:, None]
+        x = x + 0.5 * (w + w2) * dt
+        w = w2
+        gap = np.minimum(gap, np.hypot(*(x - ball_v * ((i + 1) * dt)).T) - radius)
+    caught = np.zeros(N, bool)
+    np.logical_or.at(caught, row, gap <= 0)
+    assert not (caught & got).any() and (caught & ~got).sum() > 5
 
 
 def test_solver_certificates_pass_the_checker(square_a1, square_a2_lead):
@@ -229,11 +315,11 @@ def test_ring_is_the_first_dynamic_evader_certificate_and_round_trips(tmp_path, 
     assert loaded.lead == sol.evader_certificate.lead and loaded.radii == sol.evader_certificate.radii
 
 
-def test_the_finer_search_of_the_docs_certifies_the_square_at_a_1_k_0_88():
-    """docs/evader-certificates.md: a second."""
-    game = _square(0.88)
-    result = ring_certificate(game, Limits(1.0), fractions=tuple(np.round(np.arange(0.06, 0.2, 0.005), 4)),
+def test_the_finer_search_of_the_docs_certifies_the_square_at_a_2_k_0_9():
+    """docs/evader-certificates.md: a second or two."""
+    game = _square(0.9)
+    result = ring_certificate(game, Limits(2.0), fractions=tuple(np.round(np.arange(0.06, 0.2, 0.005), 4)),
                               leads=(0.0, 0.01, 0.02, 0.03, 0.04, 0.06), samples=2048, max_level=8)
     assert result.success, result.message
-    assert check_ring_certificate(game, Limits(1.0), result.certificate).ok
-    assert not ring_certificate(game, Limits(1.0)).success  # the defaults stop at 0.874
+    assert check_ring_certificate(game, Limits(2.0), result.certificate).ok
+    assert not ring_certificate(game, Limits(2.0)).success  # the defaults stop at 0.896
