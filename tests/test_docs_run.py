@@ -88,6 +88,11 @@ QUICK = {
     "--dynamic-cells 0.025,0.1": "kpdyn solve --layout regular:4 --pursuers 1 --capture-radius 0.05 --speed 0.65 "
                                  "--max-acceleration 0.25 --dynamic-cells 0.1,0.2",
     "kpdyn plot examples/results/regions.nc --out maps.png": "kpdyn plot examples/results/quick_regions.nc --out maps.png",
+    # the square's trace with the ring on two rows (the original is SLOW)
+    "kpdyn regions --layout regular:4 --pursuers 1 --capture-radius 0.05 --accelerations 0.5,1,2,5,10,20 "
+    "--max-rows 6 --out sq.nc --plot sq.png":
+        "kpdyn regions --layout regular:4 --pursuers 1 --capture-radius 0.05 --accelerations 2,20 --rows 2 "
+        "--max-rows 2 --tol 0.05 --out sq.nc --plot sq.png",
     # the pentagon's pursuer-side trace on two rows (the original is SLOW)
     "kpdyn regions --layout regular:5 --pursuers 2 --capture-radius 0.05 --accelerations "
     "0.25,0.5,1,2,5,10,20,50,100,1000 --evader none --max-rows 10 --out pent.nc --plot pent.png":
@@ -103,6 +108,8 @@ SLOW = {  # run as written, in the slow suite only
     "kpdyn regions --layout regular:3 --pursuers 1 --capture-radius 0.05 --accelerations 2:100 --rows 3 --tol 0.02 "
     "--plot tri.png",  # about a minute with the position-velocity grid
     "kpdyn sweep examples/study_regions.toml",  # two traces, about 2 minutes
+    "kpdyn regions --layout regular:4 --pursuers 1 --capture-radius 0.05 --accelerations 0.5,1,2,5,10,20 "
+    "--max-rows 6 --out sq.nc --plot sq.png",  # 63 probes, about 3 minutes
     "kpdyn regions --layout regular:5 --pursuers 2 --capture-radius 0.05 --accelerations "
     "0.25,0.5,1,2,5,10,20,50,100,1000 --evader none --max-rows 10 --out pent.nc --plot pent.png",  # 57 probes, about 11 minutes
 }

@@ -11,7 +11,7 @@ __all__ = ["plot_region_map", "plot_boundary_study"]
 
 # fill colour, hatch, label; the fills differ in lightness too, so the map reads in greyscale
 _PURSUERS = ("#3b6fb6", "//", "pursuers win (certified strategy)")
-_EVADER = ("#e8a33d", "\\\\", "evader wins (certified safe set or angular bound)")
+_EVADER = ("#e8a33d", "\\\\", "evader wins (certified safe set, ring or angular bound)")
 _UNDECIDED = ("#f2f2f2", "", "undecided")
 
 
