@@ -213,7 +213,8 @@ class _Tester:
         return radial > self.lead * self.a + self.eps_speed
 
     def targets(self, s: int, cells: np.ndarray):
-        """`(target, OUTGOING or NO_TARGET, meets the speed disc)` per cell."""
+        """`(targets, meets)` per cell: the target anchor, `OUTGOING` or `NO_TARGET`, and whether
+        the cell meets the speed disc."""
         xc, dx, wc, dw, meets = self.geometry(s, cells)
         out = np.where(self.outgoing(s, cells), OUTGOING, NO_TARGET).astype(np.int64)
         for t in self.anchors:

@@ -120,8 +120,9 @@ def ramp_pass_clear(rel0, ball_v, wc, dx, dw, T: float, a: float, v: float, radi
     on the piece is at an end or at a stationary point), or if the ramp bound along the fixed unit
     `u` from the centre to the ball at the piece's middle exceeds `radius` on it:
     `u . (b(tau) - x_c) - dx - ramp(min(v, u . w_c + dw), tau)` is linear minus convex in `tau`, so
-    its least value is at an end. A row fails as soon as all three fail at a piece's middle (no
-    halving can clear that time). Same arguments as `min_pass_clearance`."""
+    its least value is at an end. A row is given up as soon as all three fail at a piece's middle
+    (with the direction to the ball there; another direction might do better, so this only costs
+    completeness). Same arguments as `min_pass_clearance`."""
     rel0, wc = np.asarray(rel0, float), np.asarray(wc, float)
     N = len(rel0)
     dx, dw = np.broadcast_to(np.asarray(dx, float), N), np.broadcast_to(np.asarray(dw, float), N)
