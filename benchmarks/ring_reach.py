@@ -3,8 +3,8 @@
     python benchmarks/ring_reach.py [--layout regular:4] [--accelerations 0.5,1,2,5] [--fine]
 
 One pursuer, r = 0.05. For each acceleration, `k` is bisected in `[0.3, 1.2]` to 0.0035 with
-`ring_certificate(game, Limits(a))` (the defaults, or with `--fine` the finer search of
-docs/evader-certificates.md); every certificate found is re-checked by `check_ring_certificate`.
+`ring_certificate(game, Limits(a))` (the defaults, or with `--fine` `ring.FINE_SEARCH`); every
+certificate found is re-checked by `check_ring_certificate`.
 The search is not monotone in `k`, so the bisection's answer is a certified speed, not the
 largest one: a probe above it may still succeed. Printed per row: the certified `k`, its cells
 (outgoing among them) and the median probe time. This produces the tables of
@@ -15,16 +15,12 @@ import argparse
 import statistics
 import time
 
-import numpy as np
-
 import kpdyn
 from kpdyn.dynamic import Limits
-from kpdyn.dynamic.ring import OUTGOING, ring_certificate
+from kpdyn.dynamic.ring import FINE_SEARCH, OUTGOING, ring_certificate
 from kpdyn.dynamic.ring_check import check_ring_certificate
 
 R = 0.05
-FINE = dict(fractions=tuple(np.round(np.arange(0.06, 0.2, 0.005), 4)),
-            leads=(0.0, 0.01, 0.02, 0.03, 0.04, 0.06), samples=2048, max_level=8)
 
 
 def reach(layout, a: float, options: dict, lo: float = 0.3, hi: float = 1.2, width: float = 0.0035):
@@ -54,7 +50,7 @@ def main() -> None:
     layout = kpdyn.regular_polygon(int(args.layout.split(":")[1]))
     print(f"{'a':>6} {'ring k':>8} {'cells':>8} {'outgoing':>8} {'probe s':>8} {'probes':>6}")
     for a in (float(x) for x in args.accelerations.split(",")):
-        k, cert, times = reach(layout, a, FINE if args.fine else {})
+        k, cert, times = reach(layout, a, FINE_SEARCH if args.fine else {})
         cells = f"{len(cert.cells):8,} {int((cert.targets == OUTGOING).sum()):8,}" if cert else f"{'-':>8} {'-':>8}"
         shown = f"{k:8.4f}" if k is not None else f"{'none':>8}"
         print(f"{a:6g} {shown} {cells} {statistics.median(times):8.2f} {len(times):6d}", flush=True)

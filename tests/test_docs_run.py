@@ -109,7 +109,7 @@ SLOW = {  # run as written, in the slow suite only
     "--plot tri.png",  # about a minute with the position-velocity grid
     "kpdyn sweep examples/study_regions.toml",  # two traces, about 2 minutes
     "kpdyn regions --layout regular:4 --pursuers 1 --capture-radius 0.05 --accelerations 0.5,1,2,5,10,20 "
-    "--max-rows 6 --out sq.nc --plot sq.png",  # 63 probes, about 3 minutes
+    "--max-rows 6 --out sq.nc --plot sq.png",  # 66 probes, 3-6 minutes
     "kpdyn regions --layout regular:5 --pursuers 2 --capture-radius 0.05 --accelerations "
     "0.25,0.5,1,2,5,10,20,50,100,1000 --evader none --max-rows 10 --out pent.nc --plot pent.png",  # 57 probes, about 11 minutes
 }

@@ -40,11 +40,16 @@ from ..numerics import SAFE_SET_TOL
 from ..validation import count
 from .limits import Limits, require_one_pursuer
 
-__all__ = ["RingCertificate", "RingResult", "ring_certificate", "cell_boxes", "lens_distance", "OUTGOING"]
+__all__ = ["RingCertificate", "RingResult", "ring_certificate", "cell_boxes", "lens_distance", "OUTGOING",
+           "FINE_SEARCH"]
 
 # rho / nearest-anchor distance, and lead / shortest pass time: every pair is tried in turn
 DEFAULT_FRACTIONS = (0.07, 0.08, 0.09, 0.1, 0.11, 0.12, 0.13, 0.14, 0.16, 0.18, 0.2, 0.25, 0.3, 0.35, 0.4)
 DEFAULT_LEADS = (0.0, 0.025, 0.05, 0.1, 0.2)
+# the finer search the dynamic verdicts try where the defaults fail (docs/evader-certificates.md):
+# small radii in fine steps, small leads, twice the time intervals, one more level
+FINE_SEARCH = {"fractions": tuple(round(0.06 + 0.005 * i, 4) for i in range(29)),
+               "leads": (0.0, 0.01, 0.02, 0.03, 0.04, 0.06), "samples": 2048, "max_level": 8}
 # `targets` of a cell whose states all move outwards, so that no pursuer first reaches the circle there
 OUTGOING = -1
 NO_TARGET = -2  # the solver's mark for a cell still without one

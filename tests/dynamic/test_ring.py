@@ -12,7 +12,7 @@ import pytest
 import kpdyn
 from kpdyn.dynamic import Limits
 from kpdyn.dynamic.evader import check_dynamic_evader, dynamic_grid_certificate
-from kpdyn.dynamic.ring import OUTGOING, cell_boxes, lens_distance, ring_certificate
+from kpdyn.dynamic.ring import FINE_SEARCH, OUTGOING, cell_boxes, lens_distance, ring_certificate
 from kpdyn.dynamic._ring_kernels import ramps
 from kpdyn.dynamic.ring_check import _ramp as checker_ramp
 from kpdyn.dynamic.ring_check import check_ring_certificate, discs_meet, min_pass_clearance, ramp_pass_clear
@@ -318,8 +318,10 @@ def test_ring_is_the_first_dynamic_evader_certificate_and_round_trips(tmp_path, 
 def test_the_finer_search_of_the_docs_certifies_the_square_at_a_2_k_0_9():
     """docs/evader-certificates.md: a second or two."""
     game = _square(0.9)
-    result = ring_certificate(game, Limits(2.0), fractions=tuple(np.round(np.arange(0.06, 0.2, 0.005), 4)),
-                              leads=(0.0, 0.01, 0.02, 0.03, 0.04, 0.06), samples=2048, max_level=8)
+    result = ring_certificate(game, Limits(2.0), **FINE_SEARCH)
     assert result.success, result.message
     assert check_ring_certificate(game, Limits(2.0), result.certificate).ok
     assert not ring_certificate(game, Limits(2.0)).success  # the defaults stop at 0.896
+    # and the dynamic verdicts fall back on it
+    cert, message = dynamic_grid_certificate(game, Limits(2.0), "auto")
+    assert cert is not None and cert.kind == "dynamic ring" and len(cert.cells) == len(result.certificate.cells)
