@@ -48,7 +48,7 @@ def _parser() -> argparse.ArgumentParser:
                        help="dynamic game: jerk bound of the pursuers (distance/time^3; default none)")
     accel.add_argument("--creep", type=float, default=None,
                        help="dynamic game: braking time from the creep speed of repositions and close-ins, as a "
-                            "fraction of the shortest pass time (default 0.001)")
+                            "fraction of the shortest pass time (default 1e-5)")
     accel.add_argument("--position-error", type=float, default=None,
                        help="dynamic game: certify against pursuers up to this far off their plan (distance)")
     accel.add_argument("--reaction-delay", type=float, default=None,
@@ -248,7 +248,8 @@ def _accelerations(text: str) -> list[float]:
 _FLAGS = {"layout": "--layout", "pursuers": "--pursuers", "pursuer_speed": "--speed", "evader_speed": "--evader-speed",
           "capture_radius": "--capture-radius", "max_acceleration": "--max-acceleration",
           "max_jerk": "--max-jerk", "tol": "--tol", "scan": "--scan", "h": "--cell-size", "creep": "--creep",
-          "position_error": "--position-error", "reaction_delay": "--reaction-delay", "dynamic_cells": "--dynamic-cells",
+          "position_error": "--position-error", "reaction_delay": "--reaction-delay",
+          "dynamic_cells": "--dynamic-cells",
           "width": "--width", "rows": "--rows", "max_rows": "--max-rows", "budget": "--budget", "k_max": "--k-max",
           "workers": "--workers", "symmetric": "--full-synthesis", "projected": "--projected-targets"}
 

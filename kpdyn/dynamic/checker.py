@@ -169,21 +169,43 @@ def margin_lower_bounds(game: Game, limits: Limits, source: int, target: int, po
 
 
 def walk_holds(game: Game, limits: Limits, source: int, target: int, start, end, delay: float, slack: float,
-               spacing: float, resolution: float | None = None) -> bool:
+               spacing: float, resolution: float | None = None, finest: float | None = None) -> bool:
     """Does a pursuer creeping straight from `start` to `end` (braking within `delay`) hold the lane
     `source -> target` at every point of the walk?
 
     The margin is 1-Lipschitz in the stop point, so between two points `l` apart with margins
-    `m1, m2` it is at least `(m1 + m2 - l) / 2`: samples `spacing` apart whose neighbours' lower
-    bounds sum to at least `l + 2 slack` prove it. `resolution` (default `4 spacing`) is that of
-    the witnesses (`margin_lower_bounds`); the golden-section refinement usually does far better.
+    `m1, m2` it is at least `(m1 + m2 - l) / 2`: neighbours whose lower bounds sum to at least
+    `l + 2 slack` prove the piece between them. Samples start `spacing` apart; a piece that is
+    not proven is halved while it is longer than `finest` (default `spacing`: no halving).
+    `resolution` (default `4 spacing`) is that of the witnesses (`margin_lower_bounds`); the
+    golden-section refinement usually does far better.
     """
     start, end = np.asarray(start, float), np.asarray(end, float)
     length = math.dist(start, end)
+    finest = spacing if finest is None else finest
+    resolution = resolution or 4 * spacing
+
+    def bounds(s):  # lower bounds at the fractions `s` of the walk
+        return margin_lower_bounds(game, limits, source, target, start + (end - start) * s[:, None], delay,
+                                   resolution)
+
     count = max(math.ceil(length / spacing), 1) + 1
-    pts = start + (end - start) * np.linspace(0.0, 1.0, count)[:, None]
-    mu = margin_lower_bounds(game, limits, source, target, pts, delay, resolution or 4 * spacing)
-    return bool(np.all(mu[:-1] + mu[1:] >= length / (count - 1) + 2 * slack)) if count > 1 else bool(mu[0] >= slack)
+    if count == 1:
+        return bool(bounds(np.zeros(1))[0] >= slack)
+    s = np.linspace(0.0, 1.0, count)
+    mu = bounds(s)
+    lo, hi, mu_lo, mu_hi = s[:-1], s[1:], mu[:-1], mu[1:]
+    while True:
+        short = mu_lo + mu_hi < (hi - lo) * length + 2 * slack
+        if not short.any():
+            return True
+        lo, hi, mu_lo, mu_hi = lo[short], hi[short], mu_lo[short], mu_hi[short]
+        if (hi[0] - lo[0]) * length <= finest or min(mu_lo.min(), mu_hi.min()) < slack:
+            return False
+        mid = 0.5 * (lo + hi)
+        mu_mid = bounds(mid)
+        lo, hi = np.concatenate([lo, mid]), np.concatenate([mid, hi])
+        mu_lo, mu_hi = np.concatenate([mu_lo, mu_mid]), np.concatenate([mu_mid, mu_hi])
 
 
 def check_strategy(game: Game, limits: Limits, strategy, *, tol: float = CHECK_TOL) -> CheckReport:
@@ -232,7 +254,8 @@ def check_strategy(game: Game, limits: Limits, strategy, *, tol: float = CHECK_T
             # the convex inner region (both ends suffice), else the exact region, sampled
             if not any(inside(s, t, x[i], delay, slack) and inside(s, t, q, delay, slack)
                        for i, (q, delay) in enumerate(walks)) and \
-                    not any(walk_holds(game, limits, s, t, x[i], q, delay + react, slack + eps, r / 32)
+                    not any(walk_holds(game, limits, s, t, x[i], q, delay + react, slack + eps, r / 32,
+                                               finest=r / 4096)
                             for i, (q, delay) in enumerate(walks)):
                 problems.append(f"closes in but lane {s}->{t} is not held on the walk in")
         return problems

@@ -51,7 +51,8 @@ def close_in_ring(game: Game, limits: Limits, anchor: int = 0, *, radii=None, an
 
     `radii` (distance, each above `game.capture_radius`; default 64 from just outside `r` to a
     quarter of the shortest lane out of the anchor), `angles` points per circle, evenly spaced
-    over the full turn.
+    over the full turn from the direction towards the anchors' centroid (on a regular polygon the
+    best point of each circle lies on that line, by symmetry).
     """
     require_game(game)
     limits = require_limits(limits)
@@ -68,7 +69,9 @@ def close_in_ring(game: Game, limits: Limits, anchor: int = 0, *, radii=None, an
     d = np.asarray(radii, float)
     if d.ndim != 1 or not len(d) or not np.all(np.isfinite(d)) or np.any(d <= r):
         raise InvalidInputError(f"radii must be a 1-D array of distances above the capture radius {r:g}, got {radii!r}")
-    theta = np.linspace(0.0, 2 * np.pi, int(angles), endpoint=False)
+    inward = game.layout.anchors.mean(axis=0) - game.layout.anchors[anchor]
+    start = float(np.arctan2(inward[1], inward[0])) if np.any(inward) else 0.0
+    theta = start + np.linspace(0.0, 2 * np.pi, int(angles), endpoint=False)
     ring = np.stack([np.cos(theta), np.sin(theta)], axis=1)  # (A, 2)
     points = game.layout.anchors[anchor] + d[:, None, None] * ring[None, :, :]  # (R, A, 2)
     worst_lane = np.min([lane_margin_from_rest(game, limits, lane, points) for lane in lanes], axis=0)  # (R, A)

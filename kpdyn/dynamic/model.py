@@ -20,8 +20,11 @@ like a position error. Hence (docs/model.md section 5):
   suffice), or in the exact region of a pursuer that brakes for `delay` and then starts from
   rest (`interception.lane_margin_from_rest`), which near the anchor is much larger: it holds
   the capture tube around the lane. That region is not convex, but its margin is 1-Lipschitz,
-  so margins at the ends of each piece of the walk bound it on the piece; pieces are halved down
-  to `h = r/16` (`WALK_SPACING`) until the bound is at least `h/2 + delta`. With `r = 0` only
+  so margins at the ends of each piece of the walk bound it on the piece. Pieces start at most
+  `r/2` long (`WALK_START`) and are halved, where the bound is short, down to `h = r/2048`
+  (`WALK_SPACING`) until the bound is at least `h/2 + delta`. Near the dead ring (`close_in`) the
+  margin of the best walk is often only 1e-4 of the diameter, so the pieces must get that fine
+  there; elsewhere they stay coarse. With `r = 0` only
   the first case remains: a pursuer that must brake cannot reach the apex of a lane's region in
   time.
 """
@@ -39,7 +42,8 @@ from .motion_models import model_for
 
 __all__ = ["DynamicModel", "walk_points", "WALK_SPACING"]
 
-WALK_SPACING = 1.0 / 16  # samples of a close-in walk, in units of the capture radius
+WALK_SPACING = 1.0 / 2048  # the finest piece of a close-in walk, in units of the capture radius
+WALK_START = 0.5  # the longest piece before halving, in units of the capture radius
 
 
 def walk_points(game: Game, anchor: int, x: np.ndarray) -> np.ndarray:
@@ -137,7 +141,8 @@ class DynamicModel:
         The margin is 1-Lipschitz, so on a piece of length `l` with end margins `m1, m2` it is at
         least `(m1 + m2 - l) / 2`. Pieces are halved until that is `>= h/2 + delta` (`h` the
         walk spacing); a point below it, or a piece shorter than `h` that is not proven, fails.
-        So a proven walk has margin `>= h/2 + delta` everywhere, which leaves the checker room.
+        So a proven walk has margin `>= h/2 + delta` everywhere, which leaves the checker room
+        (it halves down to `h/2`).
         """
         h = WALK_SPACING * self.game.capture_radius
         need = 0.5 * h + delta
@@ -147,7 +152,7 @@ class DynamicModel:
             pts = start + (end - start) * t[:, None]
             return lane_margin_from_rest(self.game, self.limits, lane, pts, delay=self.delay)
 
-        t = np.linspace(0.0, 1.0, max(int(np.ceil(length / (8 * h))), 1) + 1)
+        t = np.linspace(0.0, 1.0, max(int(np.ceil(length / (WALK_START * self.game.capture_radius))), 1) + 1)
         m = mu(t)
         lo, hi, m_lo, m_hi = t[:-1], t[1:], m[:-1], m[1:]
         while len(lo):

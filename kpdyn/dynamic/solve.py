@@ -42,7 +42,7 @@ def _euclidean(limits: Limits) -> Limits:
 
 
 CRUISE_LADDER = (1.0, 0.9, 0.8, 0.7)
-CREEP = 0.001  # braking from the creep speed takes this fraction of the shortest pass time
+CREEP = 1e-5  # braking from the creep speed takes this fraction of the shortest pass time
 
 
 def creep_speed(game: Game, limits: Limits, creep: float | None) -> float | None:

@@ -13,7 +13,7 @@ from kpdyn.dynamic import Limits, lane_margin_from_rest
 from kpdyn.dynamic.checker import check_strategy as dynamic_check
 from kpdyn.dynamic.checker import margin_lower_bounds, walk_holds
 from kpdyn.dynamic.model import DynamicModel, walk_points
-from kpdyn.dynamic.solve import creep_speed, solve
+from kpdyn.dynamic.solve import CREEP, creep_speed, solve
 from kpdyn.errors import InvalidInputError
 from kpdyn.kinematic.checker import check_strategy as kinematic_check
 from kpdyn.kinematic.strategy import Caps, Strategy
@@ -60,7 +60,7 @@ def test_creeping_close_in_wins_where_full_speed_moves_do_not(creeping):
     assert sol.outcome == "pursuers" and sol.check.ok
     caps = sol.strategy.caps
     assert caps.speed == 1.0 and caps.acceleration == 5.0
-    assert caps.creep == pytest.approx(creep_speed(game, limits, 1e-3)) and caps.creep < 0.01
+    assert caps.creep == pytest.approx(creep_speed(game, limits, CREEP)) and caps.creep < 0.01
     # the reported game is the one checked: no hidden cruise game
     assert dynamic_check(sol.game, limits, sol.strategy).ok
     # without creep (and the cruise ladder) nothing is certified here

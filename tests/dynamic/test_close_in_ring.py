@@ -36,10 +36,13 @@ def test_every_certified_walk_crosses_rings_that_hold():
     assert walks > 0
 
 
-@pytest.mark.parametrize("a, k, dead", [(2.0, 1.0, True), (5.0, 0.7, True), (5.0, 1.0, False), (10.0, 0.7, False)])
+@pytest.mark.parametrize("a, k, dead", [(2.0, 1.0, True), (5.0, 0.7, True), (5.0, 0.75, False), (5.0, 1.0, False),
+                                         (4.9, 0.8, True), (10.0, 0.64, True), (10.0, 0.7, False)])
 def test_the_square_rings_where_the_pursuer_boundary_sits(a, k, dead):
-    """The square's pursuer boundary (k_high = 1.18 at a = 2, 0.99 at a = 5, 0.66 at a = 10) is where
-    the dead ring closes: below it no walk at rest gets within r of an anchor."""
+    """The square's pursuer boundary (k_high = 1.17 at a = 2, 0.80 at a = 5, 0.65 at a = 10) lies just
+    above where the dead ring opens (1.169, 0.707, 0.647): below it no walk at rest gets within r
+    of an anchor. Just under a = 5 it is dead at k = 0.8 (the margin near 0.1 from the corner is
+    set by the acceleration more than by the speed)."""
     game = kpdyn.Game(kpdyn.regular_polygon(4), 1, k, capture_radius=0.05)
     _, margin = close_in_ring(game, Limits(a)).worst
     assert (margin < 0) == dead

@@ -131,7 +131,7 @@ def test_dynamic_solve_checks_only_the_partial_strategy_it_reports():
     the full-speed rung's partial strategy, so only that one is checked."""
     from kpdyn.dynamic import Limits
 
-    game = kpdyn.Game(kpdyn.regular_polygon(4), 1, 0.8, capture_radius=0.05)
+    game = kpdyn.Game(kpdyn.regular_polygon(4), 1, 0.7, capture_radius=0.05)
     sol = kpdyn.solve(game, limits=Limits(5.0), evader="none")
     assert sol.outcome == "undecided" and sol.strategy is not None and sol.check.ok
     assert "check" in sol.timings and not any(p.startswith("cruise") and p.endswith(": check") for p in sol.timings)
