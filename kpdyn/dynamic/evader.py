@@ -73,7 +73,7 @@ def dynamic_grid_certificate(game: Game, limits: Limits, evader: str, *, cells=N
     """`(certificate or None, message)`: a ring certificate if there is one, else the dynamic grid
     safe set on `cells = (hx, hv)` (default `default_cells`), each re-checked by its independent
     checker. `cells` are the grid's; the ring (about a second) is always tried first, with its
-    defaults and then, if they fail, with `ring.FINE_SEARCH` (1-11 s). With
+    defaults and then, if they fail, with `ring.FINE_SEARCH` (1-30 s, the longest when it fails). With
     `evader="auto"` a grid over `memory_limit` gives None; `progress(sweep, changed)` is called
     after each sweep of the grid."""
     if not uses_dynamic_grid(evader, game, limits):

@@ -47,8 +47,11 @@ __all__ = ["RingCertificate", "RingResult", "ring_certificate", "cell_boxes", "l
 DEFAULT_FRACTIONS = (0.07, 0.08, 0.09, 0.1, 0.11, 0.12, 0.13, 0.14, 0.16, 0.18, 0.2, 0.25, 0.3, 0.35, 0.4)
 DEFAULT_LEADS = (0.0, 0.025, 0.05, 0.1, 0.2)
 # the finer search the dynamic verdicts try where the defaults fail (docs/evader-certificates.md):
-# small radii in fine steps, small leads, twice the time intervals, one more level
-FINE_SEARCH = {"fractions": tuple(round(0.06 + 0.005 * i, 4) for i in range(29)),
+# small radii in fine steps, small leads, twice the time intervals, one more level; the radii
+# 0.21..0.3 are for high accelerations, where the dead ring lies farther out (0.22..0.24 prove the
+# square at a = 10, k = 0.62 and a = 20, k = 0.605, which nothing else here does)
+FINE_SEARCH = {"fractions": tuple(round(0.06 + 0.005 * i, 4) for i in range(29))
+               + tuple(round(0.21 + 0.01 * i, 4) for i in range(10)),
                "leads": (0.0, 0.01, 0.02, 0.03, 0.04, 0.06), "samples": 2048, "max_level": 8}
 # `targets` of a cell whose states all move outwards, so that no pursuer first reaches the circle there
 OUTGOING = -1

@@ -325,3 +325,17 @@ def test_the_finer_search_of_the_docs_certifies_the_square_at_a_2_k_0_9():
     # and the dynamic verdicts fall back on it
     cert, message = dynamic_grid_certificate(game, Limits(2.0), "auto")
     assert cert is not None and cert.kind == "dynamic ring" and len(cert.cells) == len(result.certificate.cells)
+
+
+def test_the_finer_search_reaches_the_dead_ring_at_a_10():
+    """At a = 10 the square's dead ring lies about 0.3 from each corner, so the ring needs a radius
+    of 0.22-0.24 of the side: the defaults (0.2, 0.25) and the small radii fail at k = 0.62."""
+    game, limits = _square(0.62), Limits(10.0)
+    result = ring_certificate(game, limits, **FINE_SEARCH)
+    assert result.success, result.message
+    rho = result.certificate.radii[0] / np.sqrt(2.0)
+    assert 0.21 <= rho <= 0.3
+    assert check_ring_certificate(game, limits, result.certificate).ok
+    assert not ring_certificate(game, limits).success
+    small = dict(FINE_SEARCH, fractions=tuple(f for f in FINE_SEARCH["fractions"] if f <= 0.2))
+    assert not ring_certificate(game, limits, **small).success
