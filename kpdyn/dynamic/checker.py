@@ -189,10 +189,7 @@ def walk_holds(game: Game, limits: Limits, source: int, target: int, start, end,
         return margin_lower_bounds(game, limits, source, target, start + (end - start) * s[:, None], delay,
                                    resolution)
 
-    count = max(math.ceil(length / spacing), 1) + 1
-    if count == 1:
-        return bool(bounds(np.zeros(1))[0] >= slack)
-    s = np.linspace(0.0, 1.0, count)
+    s = np.linspace(0.0, 1.0, max(math.ceil(length / spacing), 1) + 1)
     mu = bounds(s)
     lo, hi, mu_lo, mu_hi = s[:-1], s[1:], mu[:-1], mu[1:]
     while True:
