@@ -23,8 +23,8 @@ like a position error. Hence (docs/model.md section 5):
   so margins at the ends of each piece of the walk bound it on the piece. Pieces start at most
   `r/2` long (`WALK_START`) and are halved, where the bound is short, down to `h = r/2048`
   (`WALK_SPACING`) until the bound is at least `h/2 + delta`. Near the dead ring (`close_in`) the
-  margin of the best walk is often only 1e-4 of the diameter, so the pieces must get that fine
-  there; elsewhere they stay coarse. With `r = 0` only
+  margin of the best walk can be as thin as 2e-5 of the diameter (the square at a = 5), so the
+  pieces must get that fine there; elsewhere they stay coarse. With `r = 0` only
   the first case remains: a pursuer that must brake cannot reach the apex of a lane's region in
   time.
 """
