@@ -11,7 +11,8 @@ import numpy as np
 
 import kpdyn
 from _timing import timed
-from kpdyn.dynamic import Limits, critical_speed, plan_transition, rest_to_rest_time, transition_time, verify
+from kpdyn.dynamic import (Limits, check_strategy, critical_speed, plan_transition, rest_to_rest_time, transition_time,
+                           verify)
 
 
 
@@ -52,6 +53,12 @@ def main():
         t, sol = timed(lambda: kpdyn.solve(game, limits=Limits(2.0)), 1 if args.quick else 3)
         rows.append((f"solve pentagon m=2 r=0.05 a=2 k={k}", t, f"{sol.outcome.value}, "
                      f"{sol.stats.get('synthesis nodes', 0)} synthesis nodes"))
+    for k in (0.8, 1.0):  # the square's close-in walk: thin near the dead ring at 0.8, not at 1.0
+        game = kpdyn.Game(kpdyn.regular_polygon(4), 1, k, capture_radius=0.05)
+        t, sol = timed(lambda: kpdyn.solve(game, limits=Limits(5.0), evader="none"), 1 if args.quick else 3)
+        t_check, rep = timed(lambda: check_strategy(sol.game, Limits(5.0), sol.strategy), args.repeat)
+        rows.append((f"solve square m=1 r=0.05 a=5 k={k}", t, f"{sol.outcome.value}; checker {t_check:.3f} s, "
+                     f"ok={rep.ok}"))
     if not args.quick:
         t, b = timed(lambda: critical_speed(kpdyn.regular_polygon(5), 2, Limits(100.0), capture_radius=0.02,
                                             tol=1e-3), 1)
