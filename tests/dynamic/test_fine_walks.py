@@ -12,7 +12,7 @@ from hypothesis import strategies as st
 
 import kpdyn
 from kpdyn.dynamic import Limits, lane_margin_from_rest
-from kpdyn.dynamic.checker import walk_holds
+from kpdyn.dynamic.checker import check_strategy, walk_holds
 from kpdyn.dynamic.model import DynamicModel, walk_points
 from kpdyn.dynamic.solve import CREEP, creep_speed, solve
 from kpdyn.simulate import simulate
@@ -88,7 +88,7 @@ class _AtRadius(Evader):
     def choose(self, view):
         p = view.game.layout.anchors[view.anchor]
         if self.left is not None:  # later rests: leave at once, the play is about the first one
-            return Departure(view.time, [t for t in view.targets][0])
+            return Departure(view.time, view.targets[0])
 
         def dist(t):
             return float(np.hypot(*(view.positions_at(t)[0] - p)))
@@ -115,8 +115,6 @@ def test_square_at_a5_is_a_pursuer_win_at_k_08(thin):
     assert sol.outcome == "pursuers" and sol.check.ok and sol.strategy.caps.speed == 0.8
     # one node per anchor, the centre, closing in by the thin walk; it is refused at a = 4.9
     assert all(np.allclose(node.positions, 0.0, atol=1e-5) for node in sol.strategy.nodes)
-    from kpdyn.dynamic.checker import check_strategy
-
     assert not check_strategy(game, Limits(4.9), sol.strategy).ok
 
 
