@@ -261,7 +261,7 @@ def _ring_to_dict(c: RingCertificate) -> dict:
     return {"speed_ratio": c.speed_ratio, "capture_radius": c.capture_radius, "max_acceleration": c.max_acceleration,
             "radii": list(c.radii), "lead": c.lead, "anchors": list(c.anchors), "theta_offset": c.theta_offset,
             "cells": encode_array(np.asarray(c.cells, np.int32)), "targets": encode_array(np.asarray(c.targets, np.int8)),
-            "samples": c.samples, "tol": c.tol}
+            "samples": c.samples, "tol": c.tol, "lens_directions": c.lens_directions}
 
 
 def _ring_from_dict(data: dict) -> RingCertificate:
@@ -275,7 +275,8 @@ def _ring_from_dict(data: dict) -> RingCertificate:
         field(data, "max_acceleration", "a number"), tuple(float(x) for x in field(data, "radii", "a list")),
         field(data, "lead", "a number"), tuple(int(s) for s in field(data, "anchors", "a list")),
         field(data, "theta_offset", "an integer"), cells, targets, field(data, "samples", "an integer"),
-        field(data, "tol", "a number"))
+        field(data, "tol", "a number"),
+        lens_directions=field(data, "lens_directions", "an integer") if "lens_directions" in data else 0)
 
 
 register_certificate("dynamic ring", RingCertificate, _ring_to_dict, _ring_from_dict)

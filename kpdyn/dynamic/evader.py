@@ -15,7 +15,7 @@ from ..game import Game
 from ..validation import positive
 from ..kinematic.evader_verdict import MEMORY_LIMIT
 from .limits import Limits
-from .ring import FINE_SEARCH, ring_certificate
+from .ring import ring_search
 from .ring_check import check_ring_certificate
 from .safeset import dynamic_safe_set, estimate_dynamic_bytes
 from .safeset_check import check_dynamic_safe_set
@@ -72,21 +72,20 @@ def dynamic_grid_certificate(game: Game, limits: Limits, evader: str, *, cells=N
                              memory_limit: float = MEMORY_LIMIT, progress=None):
     """`(certificate or None, message)`: a ring certificate if there is one, else the dynamic grid
     safe set on `cells = (hx, hv)` (default `default_cells`), each re-checked by its independent
-    checker. `cells` are the grid's; the ring (about a second) is always tried first, with its
-    defaults and then, if they fail, with `ring.FINE_SEARCH` (1-30 s, the longest when it fails). With
+    checker. `cells` are the grid's; the ring (about a second) is always tried first, by
+    `ring.ring_search`: its defaults, then `FINE_SEARCH`, then `DEEP_SEARCH` on the fine search's
+    two nearest trials (1-60 s, the longest when it fails). With
     `evader="auto"` a grid over `memory_limit` gives None; `progress(sweep, changed)` is called
     after each sweep of the grid."""
     if not uses_dynamic_grid(evader, game, limits):
         return None, ""
     ring_note = ""
-    for search in ({}, FINE_SEARCH):
-        ring = ring_certificate(game, limits, **search)
-        if ring.success:
-            report = check_ring_certificate(game, limits, ring.certificate)
-            if report.ok:
-                return ring.certificate, ring.message
-            ring_note = f"ring certificate failed its independent check: {report.violations[0]}; "
-            break
+    ring = ring_search(game, limits)
+    if ring.success:
+        report = check_ring_certificate(game, limits, ring.certificate)
+        if report.ok:
+            return ring.certificate, ring.message
+        ring_note = f"ring certificate failed its independent check: {report.violations[0]}; "
     hx, hv = dynamic_cell_sides(cells) or default_cells(game)
     if evader == "auto" and estimate_dynamic_bytes(game, hx, hv) > memory_limit:
         return None, ring_note + "dynamic grid skipped: over the memory limit"

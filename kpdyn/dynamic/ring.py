@@ -9,7 +9,9 @@ only if, from every state of the cell and for every pursuer motion,
 - the pass is never intercepted: at every `tau` in `[0, T]` the ball `b(tau)` is farther than
   `r` from the outer reach `Disc(x + w tau, a tau^2/2)`, or beyond the ramp half-plane
   `e . (z - x) <= ramp(e . w, tau)` (`e` towards the ball; along `e` the speed is at most
-  `min(v, e . w + a t)`, `_ring_kernels.ramp`), which is never weaker than `Disc(x, v tau)`;
+  `min(v, e . w + a t)`, `_ring_kernels.ramp`), which is never weaker than `Disc(x, v tau)`, or
+  beyond the lens half-plane `e . (z - x) <= H_e(tau)` for some unit `e` of `LENS_DIRECTIONS`
+  (`H_e` integrates the support of the velocity's lens `Disc(w, a t) & Disc(0, v)`);
 - the pursuer ends the pass outside the circle of `t`: the outer reach of `x + g w` at `T` (a
   lens of two discs, or the ramp half-plane towards `p_t`) misses the open disc
   `Disc(p_t, rho_t)`.
@@ -28,6 +30,7 @@ exact speed of its terms, with `eps` to spare. The cells are the leaves of an oc
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
 from dataclasses import dataclass, field
@@ -40,8 +43,8 @@ from ..numerics import SAFE_SET_TOL
 from ..validation import count
 from .limits import Limits, require_one_pursuer
 
-__all__ = ["RingCertificate", "RingResult", "ring_certificate", "cell_boxes", "lens_distance", "OUTGOING",
-           "FINE_SEARCH"]
+__all__ = ["RingCertificate", "RingResult", "ring_certificate", "ring_search", "cell_boxes", "lens_distance",
+           "OUTGOING", "FINE_SEARCH", "DEEP_SEARCH"]
 
 # rho / nearest-anchor distance, and lead / shortest pass time: every pair is tried in turn
 DEFAULT_FRACTIONS = (0.07, 0.08, 0.09, 0.1, 0.11, 0.12, 0.13, 0.14, 0.16, 0.18, 0.2, 0.25, 0.3, 0.35, 0.4)
@@ -53,6 +56,14 @@ DEFAULT_LEADS = (0.0, 0.025, 0.05, 0.1, 0.2)
 FINE_SEARCH = {"fractions": tuple(round(0.06 + 0.005 * i, 4) for i in range(29))
                + tuple(round(0.21 + 0.01 * i, 4) for i in range(10)),
                "leads": (0.0, 0.01, 0.02, 0.03, 0.04, 0.06), "samples": 2048, "max_level": 8}
+# `ring_search`'s last try, on the fine search's nearest trials: three more levels (the square at
+# a = 5 proves k = 0.7 at level 10, with 39,000-150,000 cells, where level 8 fails)
+DEEP_SEARCH = {"samples": 2048, "max_level": 10}
+# the lens bound's directions (`_ring_kernels.never_intercepted`): 256 evenly spaced angles, those
+# within 3 steps of the two bearings of the ball tried (any direction is sound; on the square at
+# a = 5 this certifies k = 0.69, 64 directions 0.66, against 0.653 without the lens)
+LENS_DIRECTIONS = 256
+LENS_WINDOW = 3
 # `targets` of a cell whose states all move outwards, so that no pursuer first reaches the circle there
 OUTGOING = -1
 NO_TARGET = -2  # the solver's mark for a cell still without one
@@ -66,7 +77,8 @@ class RingCertificate:
     the pursuer). `cells (C, 5)`: `(anchor, level, i, j, k)`, the angle interval
     `2 pi [i, i + 1) / 2^(level + theta_offset)` and velocity square `[-V, V]^2` cut into
     `2^level` per axis at `(j, k)`, `V = speed_ratio * v_e`; `targets (C,)`: where the evader passes,
-    or `OUTGOING` (-1) where every state moves outwards and no pursuer first reaches the circle."""
+    or `OUTGOING` (-1) where every state moves outwards and no pursuer first reaches the circle;
+    `lens_directions`: the angles the solver's lens bound used (0: none), for the checker."""
 
     speed_ratio: float
     capture_radius: float
@@ -81,6 +93,7 @@ class RingCertificate:
     tol: float
     pursuers: int = 1
     evader_waits: bool = True
+    lens_directions: int = 0
     kind: str = "dynamic ring"
 
     @property
@@ -98,12 +111,15 @@ class RingCertificate:
 
 @dataclass(frozen=True)
 class RingResult:
-    """Outcome of `ring_certificate`: `certificate` is set iff `success`."""
+    """Outcome of `ring_certificate`: `certificate` is set iff `success`. `near_misses`: for a
+    failure, `(failing cells, radii, lead)` of the trials that failed only at the finest level,
+    fewest failing cells first (the ones finer cells might prove)."""
 
     success: bool
     message: str
     certificate: RingCertificate | None
     timings: dict = field(default_factory=dict)
+    near_misses: tuple = ()
 
 
 def cell_boxes(cells: np.ndarray, theta_offset: int, V: float):
@@ -203,7 +219,7 @@ class _Tester:
         never_intercepted(np.ascontiguousarray(rel0[:, 0]), np.ascontiguousarray(rel0[:, 1]),
                           np.ascontiguousarray(wc[:, 0]), np.ascontiguousarray(wc[:, 1]),
                           np.ascontiguousarray(dx, float), np.ascontiguousarray(dw, float), float(ball_v[0]),
-                          float(ball_v[1]), T, int(self.samples), a, v, ve, r + eps, ok)
+                          float(ball_v[1]), T, int(self.samples), a, v, ve, r + eps, LENS_DIRECTIONS, LENS_WINDOW, ok)
         return ok
 
     def outgoing(self, s: int, cells: np.ndarray, points: bool = False) -> np.ndarray:
@@ -257,7 +273,8 @@ def _children(cells: np.ndarray) -> np.ndarray:
 
 
 def _refine(tester: _Tester, s: int, start_level: int, max_level: int, max_cells: int):
-    """Leaves and targets covering anchor `s`'s circle, or `(None, message)`."""
+    """`(leaves, targets, None)` covering anchor `s`'s circle, or `(None, message, near)` with
+    `near` the count of failing cells if they failed only for being at `max_level`, else None."""
     todo = _level_cells(s, start_level, tester.theta_offset)
     leaves, targets, total = [], [], 0
     while len(todo):
@@ -278,11 +295,11 @@ def _refine(tester: _Tester, s: int, start_level: int, max_level: int, max_cells
             where = "even as a point" if hopeless.any() else f"at the finest cells (level {max_level})"
             angle = math.degrees(0.5 * (lo[0] + hi[0]))
             return None, (f"anchor {s}: no pass from the states at angle {angle:.1f} deg, "
-                          f"velocity ({w[0]:.3g}, {w[1]:.3g}) {where}")
+                          f"velocity ({w[0]:.3g}, {w[1]:.3g}) {where}"), None if hopeless.any() else len(failed)
         todo = _children(failed)
         if total + len(todo) > max_cells:
-            return None, f"anchor {s}: more than max_cells = {max_cells:,} cells"
-    return np.concatenate(leaves), np.concatenate(targets)
+            return None, f"anchor {s}: more than max_cells = {max_cells:,} cells", None
+    return np.concatenate(leaves), np.concatenate(targets), None
 
 
 def _centres_pass(tester: _Tester, s: int, cells: np.ndarray) -> np.ndarray:
@@ -348,7 +365,7 @@ def ring_certificate(game: Game, limits: Limits, *, radii=None, lead: float | No
                   if f < 0.5 and np.all(f * nearest > r + g * t_min * v + eps)]
         if not trials:
             return RingResult(False, f"no radius fraction of {fractions} lies above the capture radius {r:g}", None)
-    messages = []
+    messages, near_misses = [], []
     for rho, g in trials:
         anchors = list(range(n))
         while anchors:
@@ -359,9 +376,11 @@ def ring_certificate(game: Game, limits: Limits, *, radii=None, lead: float | No
                 continue
             found, dropped = [], None
             for s in anchors:
-                leaves, tgt = _refine(tester, s, 2, max_level, max_cells)
+                leaves, tgt, near = _refine(tester, s, 2, max_level, max_cells)
                 if leaves is None:
                     dropped, messages = s, messages + [tgt]
+                    if near is not None and len(anchors) == n:
+                        near_misses.append((near, tuple(float(x) for x in rho), float(g)))
                     break
                 found.append((leaves, tgt))
             if dropped is None:
@@ -375,8 +394,29 @@ def ring_certificate(game: Game, limits: Limits, *, radii=None, lead: float | No
             targets = np.concatenate([t for _, t in found])
             cert = RingCertificate(game.speed_ratio, r, limits.max_acceleration, tuple(float(x) for x in rho), float(g),
                                    tuple(anchors), theta_offset, cells, targets, int(samples), tol,
-                                   evader_waits=game.evader_waits)
+                                   evader_waits=game.evader_waits, lens_directions=LENS_DIRECTIONS)
             return RingResult(True, cert.reason, cert, {"total": time.perf_counter() - start})
     why = messages[-1] if messages else "some state on every circle has no pass, even as a point"
     return RingResult(False, f"no ring certificate for the radii tried ({len(trials)}): {why}", None,
-                      {"total": time.perf_counter() - start})
+                      {"total": time.perf_counter() - start}, tuple(sorted(near_misses)))
+
+
+def ring_search(game: Game, limits: Limits, *, deep_trials: int = 2, progress=None) -> RingResult:
+    """The ring search of the dynamic verdicts: `ring_certificate` with its defaults, then with
+    `FINE_SEARCH`, then `DEEP_SEARCH` on the `deep_trials` radii and leads of the fine search that
+    came nearest (they failed only at its finest cells, fewest failing cells first). Thin
+    margins need small cells only where they are thin, so going deeper on a few trials costs
+    seconds where the whole search at that depth would cost minutes when it fails."""
+    count("deep_trials", deep_trials, 0)
+    start = time.perf_counter()
+    for search in ({}, FINE_SEARCH):
+        result = ring_certificate(game, limits, progress=progress, **search)
+        if result.success:
+            break
+    else:
+        for _, rho, g in result.near_misses[:deep_trials]:
+            deep = ring_certificate(game, limits, radii=rho, lead=g, progress=progress, **DEEP_SEARCH)
+            if deep.success:
+                result = deep
+                break
+    return dataclasses.replace(result, timings={**result.timings, "total": time.perf_counter() - start})

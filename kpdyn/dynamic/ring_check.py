@@ -14,7 +14,10 @@ disc of radius `hw sqrt 2`, so `x` within `dx = 2 rho sin(dtheta / 4) + g hw sqr
   roots in `[0, T]` is a candidate (batched companion-matrix eigenvalues), and so are 65 evenly
   spaced times. Where that fails, `ramp_pass_clear` proves it piece by piece with a third bound,
   the ramp: along a unit `e` the pursuer's speed is at most `min(v, e . w + a t)`, so
-  `e . (x(tau) - x) <= ramp(e . w, tau)` (`_ramp`, convex in `tau`);
+  `e . (x(tau) - x) <= ramp(e . w, tau)` (`_ramp`, convex in `tau`). Where that fails too,
+  `lens_clear` proves it piece by piece with dual bounds of the velocity's lens (any `f` gives
+  `e . x'(t) <= f . w_c + (dw + a t) |f| + v |e - f|`, `_ring_check_kernels`), along the angles
+  the certificate's `lens_directions` names, the ramp and the outer reach;
 - outside the next circle on arrival: the three discs `Disc(p_t, rho_t + eps)`,
   `Disc(x_c + w_c (T + g), dx + dw (T + g) + a (T^2/2 + g T))` and `Disc(x_c, dx + v (T + g))`
   (both hold `x(T) + g w(T)`) have no common point. Three
@@ -40,9 +43,14 @@ import numpy as np
 from ..game import Game
 from ..kinematic.safeset_check import SafeSetCheck
 from ..numerics import ROUND_OFF, SAFE_SET_TOL
+from ._ring_check_kernels import lens_pass_clear, ramp_gains
 from .limits import unsupported_motion
 
-__all__ = ["check_ring_certificate", "min_pass_clearance", "ramp_pass_clear", "discs_meet"]
+# the checker's window about the ball's bearings, in steps of the certificate's directions (wider
+# than the solver's 3; any direction is sound, and all of them are tried where these fail)
+LENS_WINDOW = 5
+
+__all__ = ["check_ring_certificate", "min_pass_clearance", "ramp_pass_clear", "lens_clear", "discs_meet"]
 
 
 def _poly_mul(p, q):
@@ -105,11 +113,10 @@ def min_pass_clearance(rel0, ball_v, wc, dx, dw, T: float, a: float, v: float, r
 
 
 def _ramp(s0, tau, a: float, v: float):
-    """Most `u . (x(tau) - x)` (distance) for a unit `u` with `u . x'(0) <= s0 <= v`: the speed along
-    `u` is at most `min(v, s0 + a t)`, so the gain is `s0 tau + a tau^2 / 2` until that reaches `v`
-    at `(v - s0) / a`, then grows at `v`. Convex in `tau` (its slope never falls)."""
-    bend = (v - s0) / a
-    return np.where(tau <= bend, s0 * tau + 0.5 * a * tau * tau, v * tau - (v - s0) ** 2 / (2 * a))
+    """`_ring_check_kernels.ramp_gain` (distance) elementwise over `s0` and `tau` broadcast together."""
+    s0, tau = np.broadcast_arrays(np.asarray(s0, float), np.asarray(tau, float))
+    return ramp_gains(np.ascontiguousarray(s0).ravel(), np.ascontiguousarray(tau).ravel(), float(a),
+                      float(v)).reshape(s0.shape)
 
 
 def ramp_pass_clear(rel0, ball_v, wc, dx, dw, T: float, a: float, v: float, radius: float, *,
@@ -158,6 +165,22 @@ def ramp_pass_clear(rel0, ball_v, wc, dx, dw, T: float, a: float, v: float, radi
             break
         row, lo, width = np.repeat(row[failed], 2), np.repeat(lo[failed], 2), np.repeat(width[failed] / 2, 2)
         lo[1::2] += width[1::2]
+    return clear
+
+
+def lens_clear(rel0, ball_v, wc, dx, dw, T: float, a: float, v: float, radius: float, pieces: int,
+               directions: int) -> np.ndarray:
+    """Per row: is the pass never intercepted by the lens test (`_ring_check_kernels.lens_pass_clear`,
+    dual bounds along `directions` angles, the ramp and the outer reach, on `pieces` pieces)?
+    Same arguments as `min_pass_clearance`."""
+    rel0, wc = np.asarray(rel0, float), np.asarray(wc, float)
+    N = len(rel0)
+    clear = np.zeros(N, bool)
+    dx, dw = (np.ascontiguousarray(np.broadcast_to(z, N), float) for z in (dx, dw))
+    lens_pass_clear(np.ascontiguousarray(rel0[:, 0]), np.ascontiguousarray(rel0[:, 1]),
+                    np.ascontiguousarray(wc[:, 0]), np.ascontiguousarray(wc[:, 1]), dx, dw,
+                    float(ball_v[0]), float(ball_v[1]), float(T), int(pieces), int(directions), LENS_WINDOW, float(a),
+                    float(v), float(radius), clear)
     return clear
 
 
@@ -234,6 +257,10 @@ def check_ring_certificate(game: Game, limits, certificate, *, tol: float = SAFE
     if found:
         return SafeSetCheck(False, tuple(found), 0)
     g = float(cert.lead)
+    directions = int(cert.lens_directions)
+    if directions < 0 or directions > 1 << 16:
+        report(f"lens_directions must be 0 (none) or a count up to 65536, got {directions}")
+        return SafeSetCheck(False, tuple(found), 0)
     if not (math.isfinite(g) and g >= 0):
         report(f"the lead must be a finite time >= 0, got {cert.lead!r}")
         return SafeSetCheck(False, tuple(found), 0)
@@ -302,6 +329,10 @@ def check_ring_certificate(game: Game, limits, certificate, *, tol: float = SAFE
                 rest = np.flatnonzero(~clear)
                 clear[rest] = ramp_pass_clear(p[s] - xc[chunk[rest]], ball_v, wc[chunk[rest]], dx[chunk[rest]],
                                               dw[chunk[rest]], T, a, v, r + eps)
+                rest = chunk[~clear]
+                if len(rest) and directions:
+                    clear[~clear] = lens_clear(p[s] - xc[rest], ball_v, wc[rest], dx[rest], dw[rest], T, a, v,
+                                               r + eps, int(cert.samples), directions)
                 bad = chunk[~clear]
                 if len(bad):
                     report(f"anchor {s}, cell {cells[bad[0]].tolist()}: the pass to {t} may be intercepted")

@@ -259,7 +259,7 @@ def test_solve_takes_the_grid_cells_it_is_given(certificate, capsys):
     from kpdyn.cli import main
 
     game, limits, _ = certificate
-    fast = game.with_speed(1.0)  # above what the ring proves at a = 0.25 (0.95), so the grid decides
+    fast = game.with_speed(1.05)  # above what the ring proves at a = 0.25 (1.0), so the grid decides
     sol = kpdyn.solve(fast, limits=limits, cruise_ladder=(1.0,), dynamic_cells=(0.1, 0.2))
     assert sol.outcome == "evader" and sol.evader_certificate.kind == "dynamic safe set"
     assert sol.evader_certificate.positions.h == 0.1

@@ -12,7 +12,8 @@ import pytest
 import kpdyn
 from kpdyn.dynamic import Limits
 from kpdyn.dynamic.evader import check_dynamic_evader, dynamic_grid_certificate
-from kpdyn.dynamic.ring import FINE_SEARCH, OUTGOING, cell_boxes, lens_distance, ring_certificate
+from kpdyn.dynamic.ring import (DEEP_SEARCH, FINE_SEARCH, OUTGOING, cell_boxes, lens_distance, ring_certificate,
+                                ring_search)
 from kpdyn.dynamic._ring_kernels import ramps
 from kpdyn.dynamic.ring_check import _ramp as checker_ramp
 from kpdyn.dynamic.ring_check import check_ring_certificate, discs_meet, min_pass_clearance, ramp_pass_clear
@@ -41,6 +42,16 @@ def square_a2_lead():
     result = ring_certificate(game, Limits(2.0), leads=(0.05,))
     assert result.success, result.message
     assert result.certificate.lead > 0
+    return game, result.certificate
+
+
+@pytest.fixture(scope="module")
+def square_a5_lens():
+    """The square at k = 0.69, a = 5: certified only with the lens bound (0.653 without it)."""
+    game = _square(0.69)
+    result = ring_certificate(game, Limits(5.0))
+    assert result.success, result.message
+    assert result.certificate.lens_directions > 0
     return game, result.certificate
 
 
@@ -175,8 +186,8 @@ def test_ramp_pass_clear_agrees_with_dense_sampling():
     assert not (caught & got).any() and (caught & ~got).sum() > 5
 
 
-def test_solver_certificates_pass_the_checker(square_a1, square_a2_lead):
-    for game, cert in (square_a1, square_a2_lead):
+def test_solver_certificates_pass_the_checker(square_a1, square_a2_lead, square_a5_lens):
+    for game, cert in (square_a1, square_a2_lead, square_a5_lens):
         a = cert.max_acceleration
         report = check_ring_certificate(game, Limits(a), cert)
         assert report.ok, report.violations
@@ -185,6 +196,23 @@ def test_solver_certificates_pass_the_checker(square_a1, square_a2_lead):
         assert check_ring_certificate(game.with_speed(0.9 * game.pursuer_speed), Limits(0.5 * a), cert).ok
         assert not check_ring_certificate(game.with_speed(1.05 * game.pursuer_speed), Limits(a), cert).ok
         assert check_dynamic_evader(game, Limits(a), cert)
+
+
+def test_the_lens_bound_is_what_certifies_a_5_and_the_file_keeps_it(square_a5_lens, tmp_path):
+    """Without its lens test the checker refuses the a = 5 certificate (the disc and ramp bounds
+    alone let the pursuer catch some passes); the count of directions survives a round trip."""
+    game, cert = square_a5_lens
+    report = check_ring_certificate(game, Limits(5.0), dataclasses.replace(cert, lens_directions=0))
+    assert not report.ok and any("intercepted" in v for v in report.violations)
+    bad = check_ring_certificate(game, Limits(5.0), dataclasses.replace(cert, lens_directions=-1))
+    assert not bad.ok and any("lens_directions" in v for v in bad.violations)
+    sol = kpdyn.dynamic.solve(game, Limits(5.0))
+    assert sol.outcome == kpdyn.Outcome.EVADER and sol.evader_certificate.kind == "dynamic ring"
+    path = tmp_path / "ring.json"
+    kpdyn.save(sol, path)
+    back = read(path).value.evader_certificate
+    assert back.lens_directions == sol.evader_certificate.lens_directions > 0
+    assert check_ring_certificate(game, Limits(5.0), back).ok
 
 
 def test_checker_refuses_tampered_certificates(square_a1):
@@ -270,7 +298,7 @@ def _simulate(game, cert, a, v, seed, count=400, steps=1200):
     return gap, end
 
 
-@pytest.mark.parametrize("which", ["square_a1", "square_a2_lead"])
+@pytest.mark.parametrize("which", ["square_a1", "square_a2_lead", "square_a5_lens"])
 def test_simulated_pursuers_never_break_a_certificate(which, request):
     game, cert = request.getfixturevalue(which)
     a, v = cert.max_acceleration, game.pursuer_speed
@@ -315,13 +343,13 @@ def test_ring_is_the_first_dynamic_evader_certificate_and_round_trips(tmp_path, 
     assert loaded.lead == sol.evader_certificate.lead and loaded.radii == sol.evader_certificate.radii
 
 
-def test_the_finer_search_of_the_docs_certifies_the_square_at_a_2_k_0_9():
+def test_the_finer_search_of_the_docs_certifies_the_square_at_a_2_k_0_908():
     """docs/evader-certificates.md: a second or two."""
-    game = _square(0.9)
+    game = _square(0.908)
     result = ring_certificate(game, Limits(2.0), **FINE_SEARCH)
     assert result.success, result.message
     assert check_ring_certificate(game, Limits(2.0), result.certificate).ok
-    assert not ring_certificate(game, Limits(2.0)).success  # the defaults stop at 0.896
+    assert not ring_certificate(game, Limits(2.0)).success  # the defaults stop at 0.905
     # and the dynamic verdicts fall back on it
     cert, message = dynamic_grid_certificate(game, Limits(2.0), "auto")
     assert cert is not None and cert.kind == "dynamic ring" and len(cert.cells) == len(result.certificate.cells)
@@ -329,8 +357,8 @@ def test_the_finer_search_of_the_docs_certifies_the_square_at_a_2_k_0_9():
 
 def test_the_finer_search_reaches_the_dead_ring_at_a_10():
     """At a = 10 the square's dead ring lies about 0.3 from each corner, so the ring needs a radius
-    of 0.22-0.24 of the side: the defaults (0.2, 0.25) and the small radii fail at k = 0.62."""
-    game, limits = _square(0.62), Limits(10.0)
+    of 0.21-0.3 of the side: the defaults (0.2, 0.25) and the small radii fail at k = 0.63."""
+    game, limits = _square(0.63), Limits(10.0)
     result = ring_certificate(game, limits, **FINE_SEARCH)
     assert result.success, result.message
     rho = result.certificate.radii[0] / np.sqrt(2.0)
@@ -339,3 +367,29 @@ def test_the_finer_search_reaches_the_dead_ring_at_a_10():
     assert not ring_certificate(game, limits).success
     small = dict(FINE_SEARCH, fractions=tuple(f for f in FINE_SEARCH["fractions"] if f <= 0.2))
     assert not ring_certificate(game, limits, **small).success
+
+
+def test_a_deeper_search_of_the_nearest_trial_proves_the_square_at_a_5_k_0_7():
+    """At k = 0.7 the margins near rest on the diagonal are thin (the dead ring there closes at
+    about 0.707), so level 8 fails only for its finest cells, a near miss, and level 10 proves it."""
+    game, limits = _square(0.7), Limits(5.0)
+    rho, lead = [0.17 * math.sqrt(2.0)] * 4, 0.0
+    shallow = ring_certificate(game, limits, radii=rho, lead=lead, samples=2048, max_level=8)
+    assert not shallow.success and "finest cells" in shallow.message
+    assert shallow.near_misses and shallow.near_misses[0][1] == tuple(rho)
+    deep = ring_certificate(game, limits, radii=rho, lead=lead, **DEEP_SEARCH)
+    assert deep.success, deep.message
+    assert deep.certificate.cells[:, 1].max() > 8
+    assert check_ring_certificate(game, limits, deep.certificate).ok
+
+
+@pytest.mark.slow
+def test_the_verdicts_ring_search_goes_deeper_where_the_fine_search_fails():
+    """`ring_search` at a = 5, k = 0.7: the defaults and `FINE_SEARCH` fail, their nearest trial at
+    `DEEP_SEARCH` proves it (about a minute), and `kpdyn.dynamic.solve` reports the evader win."""
+    game, limits = _square(0.7), Limits(5.0)
+    assert not ring_certificate(game, limits, **FINE_SEARCH).success
+    result = ring_search(game, limits)
+    assert result.success and result.certificate.cells[:, 1].max() > FINE_SEARCH["max_level"]
+    sol = kpdyn.dynamic.solve(game, limits)
+    assert sol.outcome == kpdyn.Outcome.EVADER and sol.evader_certificate.kind == "dynamic ring"
