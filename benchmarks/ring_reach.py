@@ -4,8 +4,8 @@
 
 One pursuer, r = 0.05. For each acceleration, `k` is bisected in `[0.3, 1.2]` to 0.0035 with
 `ring_certificate(game, Limits(a))` (the defaults, or with `--fine` `ring.FINE_SEARCH`, or with
-`--all` the verdicts' `ring_search`: defaults, fine, then deeper on the fine search's nearest
-trials); every certificate found is re-checked by `check_ring_certificate`.
+`--all` the verdicts' `ring_search`: the defaults, then the fine search where they fail);
+every certificate found is re-checked by `check_ring_certificate`.
 The search is not monotone in `k`, so the bisection's answer is a certified speed, not the
 largest one: a probe above it may still succeed. Printed per row: the certified `k`, its cells
 (outgoing among them) and the median probe time. This produces the tables of
@@ -49,7 +49,7 @@ def main() -> None:
     parser.add_argument("--accelerations", default="0.5,1,2,5")
     which = parser.add_mutually_exclusive_group()
     which.add_argument("--fine", action="store_true", help="the finer search of docs/evader-certificates.md")
-    which.add_argument("--all", action="store_true", help="the verdicts' ring_search (defaults, fine, deeper)")
+    which.add_argument("--all", action="store_true", help="the verdicts' ring_search (defaults, then fine)")
     args = parser.parse_args()
     if args.all:
         search = ring_search

@@ -73,8 +73,8 @@ def dynamic_grid_certificate(game: Game, limits: Limits, evader: str, *, cells=N
     """`(certificate or None, message)`: a ring certificate if there is one, else the dynamic grid
     safe set on `cells = (hx, hv)` (default `default_cells`), each re-checked by its independent
     checker. `cells` are the grid's; the ring (about a second) is always tried first, by
-    `ring.ring_search`: its defaults, then `FINE_SEARCH`, then `DEEP_SEARCH` on the fine search's
-    two nearest trials (1-60 s, the longest when it fails). With
+    `ring.ring_search`: its defaults, then `FINE_SEARCH` (1-60 s, the longest near the boundary
+    at a L / v_e^2 about 7). With
     `evader="auto"` a grid over `memory_limit` gives None; `progress(sweep, changed)` is called
     after each sweep of the grid."""
     if not uses_dynamic_grid(evader, game, limits):

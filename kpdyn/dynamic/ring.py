@@ -44,7 +44,7 @@ from ..validation import count
 from .limits import Limits, require_one_pursuer
 
 __all__ = ["RingCertificate", "RingResult", "ring_certificate", "ring_search", "cell_boxes", "lens_distance",
-           "OUTGOING", "FINE_SEARCH", "DEEP_SEARCH"]
+           "OUTGOING", "FINE_SEARCH"]
 
 # rho / nearest-anchor distance, and lead / shortest pass time: every pair is tried in turn
 DEFAULT_FRACTIONS = (0.07, 0.08, 0.09, 0.1, 0.11, 0.12, 0.13, 0.14, 0.16, 0.18, 0.2, 0.25, 0.3, 0.35, 0.4)
@@ -56,14 +56,13 @@ DEFAULT_LEADS = (0.0, 0.025, 0.05, 0.1, 0.2)
 FINE_SEARCH = {"fractions": tuple(round(0.06 + 0.005 * i, 4) for i in range(29))
                + tuple(round(0.21 + 0.01 * i, 4) for i in range(10)),
                "leads": (0.0, 0.01, 0.02, 0.03, 0.04, 0.06), "samples": 2048, "max_level": 8}
-# `ring_search`'s last try, on the fine search's nearest trials: three more levels (the square at
-# a = 5 proves k = 0.7 at level 10, with 39,000-150,000 cells, where level 8 fails)
-DEEP_SEARCH = {"samples": 2048, "max_level": 10}
 # the lens bound's directions (`_ring_kernels.never_intercepted`): 256 evenly spaced angles, those
 # within 3 steps of the two bearings of the ball tried (any direction is sound; on the square at
 # a = 5 this certifies k = 0.69, 64 directions 0.66, against 0.653 without the lens)
 LENS_DIRECTIONS = 256
 LENS_WINDOW = 3
+# how many states that failed as points a search keeps, to try first in its later trials
+WITNESSES = 32
 # `targets` of a cell whose states all move outwards, so that no pursuer first reaches the circle there
 OUTGOING = -1
 NO_TARGET = -2  # the solver's mark for a cell still without one
@@ -111,15 +110,12 @@ class RingCertificate:
 
 @dataclass(frozen=True)
 class RingResult:
-    """Outcome of `ring_certificate`: `certificate` is set iff `success`. `near_misses`: for a
-    failure, `(failing cells, radii, lead)` of the trials that failed only at the finest level,
-    fewest failing cells first (the ones finer cells might prove)."""
+    """Outcome of `ring_certificate`: `certificate` is set iff `success`."""
 
     success: bool
     message: str
     certificate: RingCertificate | None
     timings: dict = field(default_factory=dict)
-    near_misses: tuple = ()
 
 
 def cell_boxes(cells: np.ndarray, theta_offset: int, V: float):
@@ -272,9 +268,18 @@ def _children(cells: np.ndarray) -> np.ndarray:
     return out.reshape(-1, 5)
 
 
-def _refine(tester: _Tester, s: int, start_level: int, max_level: int, max_cells: int):
-    """`(leaves, targets, None)` covering anchor `s`'s circle, or `(None, message, near)` with
-    `near` the count of failing cells if they failed only for being at `max_level`, else None."""
+def _refine(tester: _Tester, s: int, start_level: int, max_level: int, max_cells: int, witnesses: list):
+    """`(leaves, targets)` covering anchor `s`'s circle, or `(None, message)`. `witnesses`: states
+    `(s, angle, w)` that failed as points in earlier trials, tried first (a failure among them
+    ends the search at once; giving up is sound); a new one is put first."""
+    mine = [(angle, w) for t, angle, w in witnesses if t == s]
+    if mine:
+        angles, w = np.array([m[0] for m in mine]), np.array([m[1] for m in mine])
+        fails = np.flatnonzero(~_states_pass(tester, s, angles, w))
+        if len(fails):
+            angle, w = angles[fails[0]], w[fails[0]]
+            return None, (f"anchor {s}: no pass from the states at angle {math.degrees(angle):.1f} deg, "
+                          f"velocity ({w[0]:.3g}, {w[1]:.3g}) even as a point (a state that failed before)")
     todo = _level_cells(s, start_level, tester.theta_offset)
     leaves, targets, total = [], [], 0
     while len(todo):
@@ -293,26 +298,38 @@ def _refine(tester: _Tester, s: int, start_level: int, max_level: int, max_cells
             lo, hi, w_lo, hw = cell_boxes(failed[:1], tester.theta_offset, tester.v)
             w = w_lo[0] + hw[0]
             where = "even as a point" if hopeless.any() else f"at the finest cells (level {max_level})"
+            if hopeless.any():
+                witnesses.insert(0, (s, 0.5 * (lo[0] + hi[0]), w.copy()))
+                del witnesses[WITNESSES:]
             angle = math.degrees(0.5 * (lo[0] + hi[0]))
             return None, (f"anchor {s}: no pass from the states at angle {angle:.1f} deg, "
-                          f"velocity ({w[0]:.3g}, {w[1]:.3g}) {where}"), None if hopeless.any() else len(failed)
+                          f"velocity ({w[0]:.3g}, {w[1]:.3g}) {where}")
         todo = _children(failed)
         if total + len(todo) > max_cells:
-            return None, f"anchor {s}: more than max_cells = {max_cells:,} cells", None
-    return np.concatenate(leaves), np.concatenate(targets), None
+            return None, f"anchor {s}: more than max_cells = {max_cells:,} cells"
+    return np.concatenate(leaves), np.concatenate(targets)
 
 
-def _centres_pass(tester: _Tester, s: int, cells: np.ndarray) -> np.ndarray:
-    """Per cell: its centre state, as a point, has a target, moves outwards (`Tester.outgoing`) or
-    lies outside the speed disc. Necessary for the cell to have a target or be outgoing."""
-    xc, _, wc, _, _ = tester.geometry(s, cells)
-    found = (np.hypot(wc[:, 0], wc[:, 1]) > tester.v) | tester.outgoing(s, cells, points=True)
+def _states_pass(tester: _Tester, s: int, angles: np.ndarray, w: np.ndarray) -> np.ndarray:
+    """Per state of anchor `s`'s circle (the angle of `y - p_s`, rad, and the velocity `w (N, 2)`),
+    as a point: it has a target, moves outwards (`Tester.outgoing`'s test without blur) or lies
+    outside the speed disc."""
+    n = np.stack([np.cos(angles), np.sin(angles)], -1)
+    xc = tester.p[s] + tester.radii[s] * n - tester.lead * w
+    found = (np.hypot(w[:, 0], w[:, 1]) > tester.v) | ((n * w).sum(1) > tester.lead * tester.a + tester.eps_speed)
     zero = np.zeros(len(xc))
     for t in tester.anchors:
         if t != s:
             todo = np.flatnonzero(~found)
-            found[todo[tester.lane_ok(s, t, xc[todo], zero[todo], wc[todo], zero[todo])]] = True
+            found[todo[tester.lane_ok(s, t, xc[todo], zero[todo], w[todo], zero[todo])]] = True
     return found
+
+
+def _centres_pass(tester: _Tester, s: int, cells: np.ndarray) -> np.ndarray:
+    """Per cell: its centre state passes as a point (`_states_pass`). Necessary for the cell to
+    have a target or be outgoing."""
+    lo, hi, w_lo, hw = cell_boxes(cells, tester.theta_offset, tester.v)
+    return _states_pass(tester, s, 0.5 * (lo + hi), w_lo + hw[:, None])
 
 
 def _points_pass(tester: _Tester, s: int, level: int) -> bool:
@@ -365,7 +382,7 @@ def ring_certificate(game: Game, limits: Limits, *, radii=None, lead: float | No
                   if f < 0.5 and np.all(f * nearest > r + g * t_min * v + eps)]
         if not trials:
             return RingResult(False, f"no radius fraction of {fractions} lies above the capture radius {r:g}", None)
-    messages, near_misses = [], []
+    messages, witnesses = [], []
     for rho, g in trials:
         anchors = list(range(n))
         while anchors:
@@ -376,11 +393,9 @@ def ring_certificate(game: Game, limits: Limits, *, radii=None, lead: float | No
                 continue
             found, dropped = [], None
             for s in anchors:
-                leaves, tgt, near = _refine(tester, s, 2, max_level, max_cells)
+                leaves, tgt = _refine(tester, s, 2, max_level, max_cells, witnesses)
                 if leaves is None:
                     dropped, messages = s, messages + [tgt]
-                    if near is not None and len(anchors) == n:
-                        near_misses.append((near, tuple(float(x) for x in rho), float(g)))
                     break
                 found.append((leaves, tgt))
             if dropped is None:
@@ -398,25 +413,15 @@ def ring_certificate(game: Game, limits: Limits, *, radii=None, lead: float | No
             return RingResult(True, cert.reason, cert, {"total": time.perf_counter() - start})
     why = messages[-1] if messages else "some state on every circle has no pass, even as a point"
     return RingResult(False, f"no ring certificate for the radii tried ({len(trials)}): {why}", None,
-                      {"total": time.perf_counter() - start}, tuple(sorted(near_misses)))
+                      {"total": time.perf_counter() - start})
 
 
-def ring_search(game: Game, limits: Limits, *, deep_trials: int = 2, progress=None) -> RingResult:
-    """The ring search of the dynamic verdicts: `ring_certificate` with its defaults, then with
-    `FINE_SEARCH`, then `DEEP_SEARCH` on the `deep_trials` radii and leads of the fine search that
-    came nearest (they failed only at its finest cells, fewest failing cells first). Thin
-    margins need small cells only where they are thin, so going deeper on a few trials costs
-    seconds where the whole search at that depth would cost minutes when it fails."""
-    count("deep_trials", deep_trials, 0)
+def ring_search(game: Game, limits: Limits, *, progress=None) -> RingResult:
+    """The ring search of the dynamic verdicts: `ring_certificate` with its defaults, then, if they
+    fail, with `FINE_SEARCH`. The result's `timings["total"]` covers both."""
     start = time.perf_counter()
     for search in ({}, FINE_SEARCH):
         result = ring_certificate(game, limits, progress=progress, **search)
         if result.success:
             break
-    else:
-        for _, rho, g in result.near_misses[:deep_trials]:
-            deep = ring_certificate(game, limits, radii=rho, lead=g, progress=progress, **DEEP_SEARCH)
-            if deep.success:
-                result = deep
-                break
     return dataclasses.replace(result, timings={**result.timings, "total": time.perf_counter() - start})

@@ -12,8 +12,7 @@ import pytest
 import kpdyn
 from kpdyn.dynamic import Limits
 from kpdyn.dynamic.evader import check_dynamic_evader, dynamic_grid_certificate
-from kpdyn.dynamic.ring import (DEEP_SEARCH, FINE_SEARCH, OUTGOING, cell_boxes, lens_distance, ring_certificate,
-                                ring_search)
+from kpdyn.dynamic.ring import FINE_SEARCH, OUTGOING, cell_boxes, lens_distance, ring_certificate, ring_search
 from kpdyn.dynamic._ring_kernels import ramps
 from kpdyn.dynamic.ring_check import _ramp as checker_ramp
 from kpdyn.dynamic.ring_check import check_ring_certificate, discs_meet, min_pass_clearance, ramp_pass_clear
@@ -369,27 +368,30 @@ def test_the_finer_search_reaches_the_dead_ring_at_a_10():
     assert not ring_certificate(game, limits, **small).success
 
 
-def test_a_deeper_search_of_the_nearest_trial_proves_the_square_at_a_5_k_0_7():
-    """At k = 0.7 the margins near rest on the diagonal are thin (the dead ring there closes at
-    about 0.707), so level 8 fails only for its finest cells, a near miss, and level 10 proves it."""
-    game, limits = _square(0.7), Limits(5.0)
-    rho, lead = [0.17 * math.sqrt(2.0)] * 4, 0.0
-    shallow = ring_certificate(game, limits, radii=rho, lead=lead, samples=2048, max_level=8)
-    assert not shallow.success and "finest cells" in shallow.message
-    assert shallow.near_misses and shallow.near_misses[0][1] == tuple(rho)
-    deep = ring_certificate(game, limits, radii=rho, lead=lead, **DEEP_SEARCH)
-    assert deep.success, deep.message
-    assert deep.certificate.cells[:, 1].max() > 8
-    assert check_ring_certificate(game, limits, deep.certificate).ok
+def test_a_state_that_failed_as_a_point_ends_the_later_trials_at_once():
+    """At a = 5, k = 0.75 (above the ring's reach) the first trial's refinement finds a state with
+    no pass even as a point; the later trials test it first, fail on it, and say so. It does fail
+    as a point on the last trial's circle (the ring's own point test)."""
+    game, limits = _square(0.75), Limits(5.0)
+    result = ring_certificate(game, limits, fractions=(0.16, 0.17, 0.18), leads=(0.0,))
+    assert not result.success and "a state that failed before" in result.message
+    angle = math.radians(float(result.message.split("angle ")[1].split(" deg")[0]))
+    w = np.array([float(x) for x in result.message.split("velocity (")[1].split(")")[0].split(",")])
+    from kpdyn.dynamic.ring import _states_pass, _Tester
+    rho = tuple([0.18 * math.sqrt(2.0)] * 4)
+    tester = _Tester(game, limits, rho, 0.0, (0, 1, 2, 3), 2, 1024, 1e-9 * game.layout.scale)
+    assert not _states_pass(tester, 0, np.array([angle]), w[None])[0]
+    # and its last trial alone, without the earlier ones, fails as well (the witness only saves time)
+    assert not ring_certificate(game, limits, fractions=(0.18,), leads=(0.0,)).success
 
 
 @pytest.mark.slow
-def test_the_verdicts_ring_search_goes_deeper_where_the_fine_search_fails():
-    """`ring_search` at a = 5, k = 0.7: the defaults and `FINE_SEARCH` fail, their nearest trial at
-    `DEEP_SEARCH` proves it (about a minute), and `kpdyn.dynamic.solve` reports the evader win."""
+def test_the_verdicts_ring_search_falls_back_on_the_fine_search_at_a_5_k_0_7():
+    """`ring_search` at a = 5, k = 0.7: the defaults fail, `FINE_SEARCH` proves it (radius 0.17 of
+    the side, level 8; about 35 s), and `kpdyn.dynamic.solve` reports the evader win."""
     game, limits = _square(0.7), Limits(5.0)
-    assert not ring_certificate(game, limits, **FINE_SEARCH).success
+    assert not ring_certificate(game, limits).success
     result = ring_search(game, limits)
-    assert result.success and result.certificate.cells[:, 1].max() > FINE_SEARCH["max_level"]
+    assert result.success and check_ring_certificate(game, limits, result.certificate).ok
     sol = kpdyn.dynamic.solve(game, limits)
     assert sol.outcome == kpdyn.Outcome.EVADER and sol.evader_certificate.kind == "dynamic ring"
