@@ -15,6 +15,8 @@ import math
 import numpy as np
 from numba import njit
 
+from ._lens_directions import bearing_window, nth_direction
+
 __all__ = ["dual_vector", "lens_pass_clear", "ramp_gain", "ramp_gains"]
 
 
@@ -88,12 +90,11 @@ def dual_vector(ex, ey, cx, cy, R, v):
 @njit(cache=True)
 def ramp_gain(s0, tau, a, v):
     """Most `e . (x(tau) - x(0))` (distance) for a unit `e` with `e . x'(0) <= s0 <= v`: the dual
-    bound with `f = e` while `s0 + a t < v`, then `f = 0`, is `min(v, s0 + a t)`, whose integral is
-    `s0 tau + a tau^2 / 2` until `(v - s0) / a`, then grows at `v`. Convex in `tau`."""
-    bend = (v - s0) / a
-    if tau <= bend:
-        return s0 * tau + 0.5 * a * tau * tau
-    return v * tau - (v - s0) * (v - s0) / (2 * a)
+    bound with `f = e` while `s0 + a t < v`, then `f = 0`, is `min(v, s0 + a t)`. Its integral is
+    `v tau` less the ramp-up's deficit `(v - s0)^2 / (2 a)`, of which the part after `tau` is
+    given back. Convex in `tau`."""
+    late = max(v - s0 - a * tau, 0.0)
+    return v * tau - ((v - s0) * (v - s0) - late * late) / (2 * a)
 
 
 @njit(cache=True)
@@ -164,26 +165,12 @@ def lens_pass_clear(ox, oy, wx, wy, dx, dw, bvx, bvy, T, pieces, directions, win
                 if _fixed_clear(ex, ey, ox[i], oy[i], bvx, bvy, lo, hi, ramp_gain(s0, lo, a, v),
                                 ramp_gain(s0, hi, a, v), dx[i], radius):
                     continue
-            iu = int(math.floor(math.atan2(py, px) / step + 0.5))
-            iq = int(math.floor(math.atan2(qy, qx) / step + 0.5))
-            span = (iq - iu) % K
-            if span > K // 2:
-                iu, span = iq, K - span
+            centre, tries = bearing_window(px, py, qx, qy, K, window)
             found = False
-            # the angle that cleared the last piece and its neighbours, the window from its middle
-            # outwards, then all angles
-            tries = 2 * window + span + 1
-            centre = iu + span // 2
             for n in range(5 + tries + K):
-                if n < 5:
-                    if previous < 0:
-                        continue
-                    j = (previous + (n + 1) // 2 * (1 if n % 2 else -1)) % K
-                elif n < 5 + tries:
-                    m = n - 5
-                    j = (centre + (m + 1) // 2 * (1 if m % 2 else -1)) % K
-                else:
-                    j = n - 5 - tries
+                j = nth_direction(n, previous, centre, tries, K)
+                if j < 0:
+                    continue
                 ex, ey = math.cos(j * step), math.sin(j * step)
                 if upto[j] < k + 1:
                     _extend(gain, j, upto[j], k + 1, ex, ey, wx[i], wy[i], dw[i], a, v, width)

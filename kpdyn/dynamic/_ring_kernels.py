@@ -7,6 +7,8 @@ import math
 import numpy as np
 from numba import njit
 
+from ._lens_directions import bearing_window, nth_direction
+
 __all__ = ["never_intercepted", "ramp", "ramps", "lens_support"]
 
 
@@ -90,7 +92,6 @@ def never_intercepted(ox, oy, wx, wy, dx, dw, bvx, bvy, T, samples, a, v, ve, cl
     K = directions
     gain = np.zeros((K, samples + 1))
     upto = np.zeros(K, np.int64)
-    step = 2 * math.pi / max(K, 1)
     cosines = np.array([math.cos(2 * math.pi * j / K) for j in range(K)])
     sines = np.array([math.sin(2 * math.pi * j / K) for j in range(K)])
     for i in range(ox.shape[0]):
@@ -117,24 +118,12 @@ def never_intercepted(ox, oy, wx, wy, dx, dw, bvx, bvy, T, samples, a, v, ve, cl
             if K == 0:
                 ok[i] = False
                 break
-            iu = int(math.floor(math.atan2(py, px) / step + 0.5))
-            iq = int(math.floor(math.atan2(qy, qx) / step + 0.5))
-            span = (iq - iu) % K
-            if span > K // 2:
-                iu, span = iq, K - span
+            centre, tries = bearing_window(px, py, qx, qy, K, window)
             clear = False
-            # the angle that cleared the last interval and its neighbours, then the window from
-            # its middle outwards
-            tries = 2 * window + span + 1
-            centre = iu + span // 2
             for n in range(5 + tries):
-                if n < 5:
-                    if previous < 0:
-                        continue
-                    j = (previous + (n + 1) // 2 * (1 if n % 2 else -1)) % K
-                else:
-                    m = n - 5
-                    j = (centre + (m + 1) // 2 * (1 if m % 2 else -1)) % K
+                j = nth_direction(n, previous, centre, tries, K)
+                if j < 0:
+                    continue
                 if upto[j] < k + 1:
                     _extend_gain(gain, j, upto[j], k + 1, cosines[j], sines[j], wx[i], wy[i], dw[i], a, v, half)
                     upto[j] = k + 1

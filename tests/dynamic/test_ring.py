@@ -388,7 +388,7 @@ def test_a_state_that_failed_as_a_point_ends_the_later_trials_at_once():
 @pytest.mark.slow
 def test_the_verdicts_ring_search_falls_back_on_the_fine_search_at_a_5_k_0_7():
     """`ring_search` at a = 5, k = 0.7: the defaults fail, `FINE_SEARCH` proves it (radius 0.17 of
-    the side, level 8; about 35 s), and `kpdyn.dynamic.solve` reports the evader win."""
+    the side, level 8; about 35 s), and `kpdyn.dynamic.solve` reports the evader win (a minute)."""
     game, limits = _square(0.7), Limits(5.0)
     assert not ring_certificate(game, limits).success
     result = ring_search(game, limits)
