@@ -61,7 +61,8 @@ FINE_SEARCH = {"fractions": tuple(round(0.06 + 0.005 * i, 4) for i in range(29))
 # a = 5 this certifies k = 0.69, 64 directions 0.66, against 0.653 without the lens)
 LENS_DIRECTIONS = 256
 LENS_WINDOW = 3
-# how many states that failed as points a search keeps, to try first in its later trials
+# how many states that failed as points, and cells that failed at the finest level, a search
+# keeps to try first in its later trials
 WITNESSES = 32
 # `targets` of a cell whose states all move outwards, so that no pursuer first reaches the circle there
 OUTGOING = -1
@@ -269,10 +270,16 @@ def _children(cells: np.ndarray) -> np.ndarray:
 
 
 def _refine(tester: _Tester, s: int, start_level: int, max_level: int, max_cells: int, witnesses: list):
-    """`(leaves, targets)` covering anchor `s`'s circle, or `(None, message)`. `witnesses`: states
-    `(s, angle, w)` that failed as points in earlier trials, tried first (a failure among them
-    ends the search at once; giving up is sound); a new one is put first."""
-    mine = [(angle, w) for t, angle, w in witnesses if t == s]
+    """`(leaves, targets)` covering anchor `s`'s circle, or `(None, message)`. `witnesses`: what
+    failed in earlier trials, tried first, a failure among them ending the trial at once (giving
+    up is sound): `"states"`, `(s, angle, w)` that failed as points, and `"cells"`, cells of
+    `max_level` that failed there. New ones are put first."""
+    cells = np.array([c for c in witnesses["cells"] if c[0] == s and c[1] == max_level], np.int64).reshape(-1, 5)
+    if len(cells):
+        tgt, meets = tester.targets(s, cells)
+        if (meets & (tgt == NO_TARGET)).any():
+            return None, f"anchor {s}: no pass from a cell that failed at level {max_level} before"
+    mine = [(angle, w) for t, angle, w in witnesses["states"] if t == s]
     if mine:
         angles, w = np.array([m[0] for m in mine]), np.array([m[1] for m in mine])
         fails = np.flatnonzero(~_states_pass(tester, s, angles, w))
@@ -299,8 +306,11 @@ def _refine(tester: _Tester, s: int, start_level: int, max_level: int, max_cells
             w = w_lo[0] + hw[0]
             where = "even as a point" if hopeless.any() else f"at the finest cells (level {max_level})"
             if hopeless.any():
-                witnesses.insert(0, (s, 0.5 * (lo[0] + hi[0]), w.copy()))
-                del witnesses[WITNESSES:]
+                witnesses["states"].insert(0, (s, 0.5 * (lo[0] + hi[0]), w.copy()))
+                del witnesses["states"][WITNESSES:]
+            else:
+                witnesses["cells"][:0] = [tuple(c) for c in failed[:WITNESSES].tolist()]
+                del witnesses["cells"][WITNESSES:]
             angle = math.degrees(0.5 * (lo[0] + hi[0]))
             return None, (f"anchor {s}: no pass from the states at angle {angle:.1f} deg, "
                           f"velocity ({w[0]:.3g}, {w[1]:.3g}) {where}")
@@ -382,7 +392,7 @@ def ring_certificate(game: Game, limits: Limits, *, radii=None, lead: float | No
                   if f < 0.5 and np.all(f * nearest > r + g * t_min * v + eps)]
         if not trials:
             return RingResult(False, f"no radius fraction of {fractions} lies above the capture radius {r:g}", None)
-    messages, witnesses = [], []
+    messages, witnesses = [], {"states": [], "cells": []}
     for rho, g in trials:
         anchors = list(range(n))
         while anchors:
