@@ -33,6 +33,22 @@ def _dual_bound(fx, fy, ex, ey, cx, cy, R, v):
 
 
 @njit(cache=True)
+def _corner_bound(ux, uy, ex, ey, cx, cy, R, v):
+    """`(bound, fx, fy)` for the corner `u` of the lens: `e = l1 n1 + l2 n2` over the outward normals
+    `n1 = (u - c) / R`, `n2 = u / v` there, `f = l1 n1`; `inf` if `e` is not in their cone."""
+    n1x, n1y = (ux - cx) / R, (uy - cy) / R
+    n2x, n2y = ux / v, uy / v
+    det = n1x * n2y - n1y * n2x
+    if abs(det) < 1e-12:
+        return math.inf, 0.0, 0.0
+    l1 = (ex * n2y - ey * n2x) / det
+    l2 = (n1x * ey - n1y * ex) / det
+    if l1 < 0.0 or l2 < 0.0:
+        return math.inf, 0.0, 0.0
+    return _dual_bound(l1 * n1x, l1 * n1y, ex, ey, cx, cy, R, v), l1 * n1x, l1 * n1y
+
+
+@njit(cache=True)
 def dual_vector(ex, ey, cx, cy, R, v):
     """A dual vector `f` for the support along unit `e` of `Disc(c, R) & Disc(0, v)`, and its bound.
 
@@ -52,38 +68,24 @@ def dual_vector(ex, ey, cx, cy, R, v):
     if 2 * v * rho == 0.0 or 2 * R * rho == 0.0:  # a disc about 0 or a point: f = 0 or e is exact
         return best_fx, best_fy, best
     alpha = math.atan2(cy, cx)
-    corners = np.empty((2, 2))
-    count = 0
     c_speed = (v * v + rho * rho - R * R) / (2 * v * rho)  # the speed circle's arc in Disc(c, R)
     if -1.0 < c_speed <= 1.0:
         gamma = math.acos(c_speed)
         delta = _wrap(beta - alpha)
         if abs(delta) > gamma:
             ang = alpha + math.copysign(gamma, delta)
-            corners[count, 0], corners[count, 1] = v * math.cos(ang), v * math.sin(ang)
-            count += 1
+            val, fx, fy = _corner_bound(v * math.cos(ang), v * math.sin(ang), ex, ey, cx, cy, R, v)
+            if val < best:
+                best, best_fx, best_fy = val, fx, fy
     c_thrust = (v * v - rho * rho - R * R) / (2 * R * rho)  # the other circle's arc in the speed disc
     if -1.0 <= c_thrust < 1.0:
         kappa = math.pi - math.acos(c_thrust)
         delta = _wrap(beta - alpha - math.pi)
         if abs(delta) > kappa:
             ang = alpha + math.pi + math.copysign(kappa, delta)
-            corners[count, 0], corners[count, 1] = cx + R * math.cos(ang), cy + R * math.sin(ang)
-            count += 1
-    for m in range(count):
-        ux, uy = corners[m, 0], corners[m, 1]
-        n1x, n1y = (ux - cx) / R, (uy - cy) / R
-        n2x, n2y = ux / v, uy / v
-        det = n1x * n2y - n1y * n2x
-        if abs(det) < 1e-12:
-            continue
-        l1 = (ex * n2y - ey * n2x) / det
-        l2 = (n1x * ey - n1y * ex) / det
-        if l1 < 0.0 or l2 < 0.0:
-            continue
-        val = _dual_bound(l1 * n1x, l1 * n1y, ex, ey, cx, cy, R, v)
-        if val < best:
-            best, best_fx, best_fy = val, l1 * n1x, l1 * n1y
+            val, fx, fy = _corner_bound(cx + R * math.cos(ang), cy + R * math.sin(ang), ex, ey, cx, cy, R, v)
+            if val < best:
+                best, best_fx, best_fy = val, fx, fy
     return best_fx, best_fy, best
 
 
